@@ -1,0 +1,6 @@
+//! Pure physics of the reduced hydrogel model: no I/O, no clocks, SI units throughout.
+//!
+//! One file per physical stage, called by the stepper in `sim` in a fixed order:
+//! light → photochemistry → swelling → eigenstrain → elastic + magnetic → integrator.
+pub mod constants;
+pub mod material;
