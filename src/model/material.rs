@@ -3,9 +3,7 @@
 //! Every calibrated or doubtful number lives here, in a named preset with its source
 //! (DESIGN.md §4, "parameter facts"); nothing else in the code carries material numbers.
 
-use super::constants::{
-    AVOGADRO_PER_MOL, BOLTZMANN_J_PER_K, LIGHT_SPEED_M_PER_S, PLANCK_J_S,
-};
+use super::constants::{AVOGADRO_PER_MOL, BOLTZMANN_J_PER_K, LIGHT_SPEED_M_PER_S, PLANCK_J_S};
 use serde::Serialize;
 
 /// Whether a molar absorptivity is given for base-e or base-10 Beer–Lambert decay.
@@ -162,6 +160,14 @@ impl Material {
         }
     }
 
+    /// Shear modulus of the dark reference state, Pa: the preset's measured value, or the
+    /// network's k_B T φ₀^{1/3} / (v_m N_x) (ch. 1.4.1; 2021 Pa for table 2.1).
+    pub fn dark_shear_modulus_pa(&self) -> f64 {
+        self.reference_shear_modulus_pa.unwrap_or_else(|| {
+            self.dry_network_modulus_pa() * self.reference_polymer_fraction.cbrt()
+        })
+    }
+
     /// Thermal energy k_B T, J.
     pub fn thermal_energy_j(&self) -> f64 {
         BOLTZMANN_J_PER_K * self.temperature_k
@@ -188,7 +194,9 @@ impl Material {
     pub fn natural_absorptivity_m2_per_mol(&self) -> f64 {
         match self.absorptivity_base {
             AbsorptivityBase::Natural => self.molar_absorptivity_m2_per_mol,
-            AbsorptivityBase::Decadic => self.molar_absorptivity_m2_per_mol * std::f64::consts::LN_10,
+            AbsorptivityBase::Decadic => {
+                self.molar_absorptivity_m2_per_mol * std::f64::consts::LN_10
+            }
         }
     }
 
@@ -210,9 +218,8 @@ mod tests {
         // DESIGN.md §4: k_B T/(v_m N_x) = 5486 Pa; rounding of the quoted value → 1 Pa.
         assert!((m.dry_network_modulus_pa() - 5486.0).abs() < 1.0);
         // Optical depth ε' c_ref h of a 0.5 mm sheet ≈ 69 (DESIGN.md §4.1), quoted to 2 digits.
-        let depth = m.natural_absorptivity_m2_per_mol()
-            * m.chromophore_concentration_mol_per_m3()
-            * 0.5e-3;
+        let depth =
+            m.natural_absorptivity_m2_per_mol() * m.chromophore_concentration_mol_per_m3() * 0.5e-3;
         assert!((depth - 69.0).abs() < 0.5, "optical depth {depth}");
     }
 

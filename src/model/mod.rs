@@ -2,5 +2,13 @@
 //!
 //! One file per physical stage, called by the stepper in `sim` in a fixed order:
 //! light → photochemistry → swelling → eigenstrain → elastic + magnetic → integrator.
+pub mod anisotropy;
+pub mod body;
 pub mod constants;
+pub mod eigenstrain;
+pub mod elastic;
+pub mod field;
+pub mod integrator;
 pub mod material;
+pub mod so3;
+pub mod tree_solver;

@@ -1,0 +1,493 @@
+//! Implicit (backward-Euler) time step of the rod network, solved by Newton's method.
+//!
+//! One step minimises the incremental potential
+//! Φ(q) = ½|q ⊖ q̂|²_M / dt² + ½|q ⊖ qₙ|²_C / dt + U_elastic(q) + U_mag(q) + U_grav(q),
+//! q̂ = qₙ ⊕ dt·vₙ, whose stationarity is M(vₙ₊₁ − vₙ)/dt = f(qₙ₊₁) − C vₙ₊₁: backward
+//! Euler, unconditionally stable and dissipative. Rotations use world increments and
+//! the exact log-map gradient; gyroscopic torques of the thin segments are neglected.
+//! The Newton matrix is block-tree structured and solved in O(N) ([`BlockTree`]);
+//! indefinite matrices (buckling, antiparallel fields) get a Levenberg–Marquardt shift
+//! and every step is globalised by an Armijo line search on Φ.
+
+use super::body::{Attachment, Body, JointParams};
+use super::eigenstrain::RestShapeState;
+use super::elastic::{ChildFrame, JointSpring, ParentFrame, evaluate_joint, joint_strain};
+use super::so3::{exp, left_jacobian_inverse, log, rotated_vector_hessian};
+use super::tree_solver::BlockTree;
+use nalgebra::{Matrix3, Matrix6, UnitQuaternion, Vector3, Vector6};
+
+/// Positions and orientations of every piece.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Configuration {
+    /// Centre of each piece, m.
+    pub position_m: Vec<Vector3<f64>>,
+    /// Orientation of each piece.
+    pub orientation: Vec<UnitQuaternion<f64>>,
+}
+
+/// Full mechanical state.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BodyState {
+    /// Configuration.
+    pub config: Configuration,
+    /// Velocity of each centre, m/s.
+    pub velocity_m_per_s: Vec<Vector3<f64>>,
+    /// Angular velocity of each piece (world frame), rad/s.
+    pub angular_velocity_rad_per_s: Vec<Vector3<f64>>,
+}
+
+impl BodyState {
+    /// At rest in the given configuration.
+    pub fn at_rest(config: Configuration) -> Self {
+        let n = config.position_m.len();
+        BodyState {
+            config,
+            velocity_m_per_s: vec![Vector3::zeros(); n],
+            angular_velocity_rad_per_s: vec![Vector3::zeros(); n],
+        }
+    }
+}
+
+/// Linear ambient drag on one piece, in its own frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SegmentDrag {
+    /// Force per velocity along the piece axes, N·s/m.
+    pub linear_n_s_per_m: Vector3<f64>,
+    /// Torque per angular velocity about the piece axes, N·m·s.
+    pub angular_n_m_s: Vector3<f64>,
+}
+
+/// External loads held constant over a step.
+#[derive(Debug, Clone, Copy)]
+pub struct Loads<'a> {
+    /// Uniform magnetic flux density at the end of the step, T.
+    pub field_t: Vector3<f64>,
+    /// Gravitational acceleration, m/s².
+    pub gravity_m_per_s2: Vector3<f64>,
+    /// Per-piece drag, or empty for none.
+    pub drag: &'a [SegmentDrag],
+}
+
+/// Whether a step includes inertia.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Dynamics {
+    /// Backward Euler with mass and damping.
+    Inertial,
+    /// Static equilibrium: minimise the potential alone (clamped bodies only).
+    QuasiStatic,
+}
+
+/// Newton controls.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NewtonSettings {
+    /// Converged when every piece's Newton update is below this, in rad and in units
+    /// of the piece length.
+    pub tolerance: f64,
+    /// Iteration cap per step.
+    pub max_iterations: usize,
+}
+
+/// What one step did.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepStats {
+    /// Newton iterations used.
+    pub iterations: usize,
+    /// Whether the tolerance was met.
+    pub converged: bool,
+    /// Last scaled Newton update.
+    pub update_norm: f64,
+    /// Whether a Levenberg–Marquardt shift was needed (indefinite Hessian).
+    pub regularised: bool,
+}
+
+/// Quantities of the body that change only when the rest shape changes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Mechanics {
+    /// Joint stiffness, rest rotation, lever arms.
+    pub joints: Vec<JointParams>,
+    /// Principal inertia of each piece at its current length, kg·m².
+    pub inertia_body: Vec<Vector3<f64>>,
+    /// Current length of each piece, m.
+    pub length_m: Vec<f64>,
+}
+
+impl Mechanics {
+    /// Evaluate for per-piece rest shapes.
+    pub fn new(body: &Body, rest: &[RestShapeState]) -> Self {
+        let length_m: Vec<f64> = body
+            .segments
+            .iter()
+            .zip(rest)
+            .map(|(s, r)| s.current_length_m(r))
+            .collect();
+        Mechanics {
+            joints: body.joint_params(rest),
+            inertia_body: body
+                .segments
+                .iter()
+                .zip(&length_m)
+                .map(|(s, l)| s.principal_inertia(*l))
+                .collect(),
+            length_m,
+        }
+    }
+}
+
+/// Step-start data: predicted pose, frozen world inertia and drag, damped joint springs.
+struct StepFrame {
+    start: Configuration,
+    predicted: Configuration,
+    inertia_world: Vec<Matrix3<f64>>,
+    drag_linear: Vec<Matrix3<f64>>,
+    drag_angular: Vec<Matrix3<f64>>,
+    springs: Vec<JointSpring>,
+}
+
+/// Reusable Newton workspace for one body.
+#[derive(Debug, Clone)]
+pub struct Stepper {
+    tree: BlockTree,
+    grad: Vec<Vector6<f64>>,
+}
+
+impl Stepper {
+    /// Workspace for `body`.
+    pub fn new(body: &Body) -> Self {
+        let n = body.segments.len();
+        Stepper {
+            tree: BlockTree::new(body.parents()),
+            grad: vec![Vector6::zeros(); n],
+        }
+    }
+
+    /// Advance `state` by `dt_s` (ignored for [`Dynamics::QuasiStatic`] except as the
+    /// damping horizon, which it then disables).
+    #[allow(clippy::too_many_arguments)]
+    pub fn step(
+        &mut self,
+        body: &Body,
+        mech: &Mechanics,
+        damping_time_s: f64,
+        state: &mut BodyState,
+        loads: &Loads,
+        dt_s: f64,
+        dynamics: Dynamics,
+        settings: &NewtonSettings,
+    ) -> StepStats {
+        let frame = self.step_frame(body, mech, damping_time_s, state, loads, dt_s, dynamics);
+        let mut config = frame.predicted.clone();
+        let mut stats = StepStats {
+            iterations: 0,
+            converged: false,
+            update_norm: f64::INFINITY,
+            regularised: false,
+        };
+        let mut trial = config.clone();
+        for iteration in 1..=settings.max_iterations {
+            stats.iterations = iteration;
+            let merit = self.assemble(body, mech, &frame, &config, loads, dt_s, dynamics, true);
+            let mut direction: Vec<Vector6<f64>> = self.grad.iter().map(|g| -g).collect();
+            stats.regularised |= self.solve_regularised(&mut direction);
+            let slope: f64 = self
+                .grad
+                .iter()
+                .zip(&direction)
+                .map(|(g, p)| g.dot(p))
+                .sum();
+            // Line search. Once the predicted decrease is at rounding level of Φ, take the
+            // full Newton step (Φ differences are no longer informative there).
+            let mut alpha = 1.0;
+            let rounding = -slope <= 1e-13 * (merit.abs() + f64::MIN_POSITIVE);
+            loop {
+                apply(&config, &direction, alpha, &mut trial);
+                if rounding {
+                    break;
+                }
+                let trial_merit =
+                    self.assemble(body, mech, &frame, &trial, loads, dt_s, dynamics, false);
+                if trial_merit <= merit + 1e-4 * alpha * slope || alpha < 1e-10 {
+                    break;
+                }
+                alpha *= 0.5;
+            }
+            std::mem::swap(&mut config, &mut trial);
+            stats.update_norm = direction
+                .iter()
+                .zip(&mech.length_m)
+                .map(|(p, len)| {
+                    let dx = p.fixed_rows::<3>(0).norm() / len;
+                    let dphi = p.fixed_rows::<3>(3).norm();
+                    alpha * dx.max(dphi)
+                })
+                .fold(0.0, f64::max);
+            if stats.update_norm <= settings.tolerance {
+                stats.converged = true;
+                break;
+            }
+        }
+        if dynamics == Dynamics::Inertial {
+            for i in 0..config.position_m.len() {
+                state.velocity_m_per_s[i] =
+                    (config.position_m[i] - frame.start.position_m[i]) / dt_s;
+                state.angular_velocity_rad_per_s[i] =
+                    log(&(config.orientation[i] * frame.start.orientation[i].inverse())) / dt_s;
+            }
+        }
+        state.config = config;
+        stats
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn step_frame(
+        &self,
+        body: &Body,
+        mech: &Mechanics,
+        damping_time_s: f64,
+        state: &BodyState,
+        loads: &Loads,
+        dt_s: f64,
+        dynamics: Dynamics,
+    ) -> StepFrame {
+        let start = state.config.clone();
+        let n = start.position_m.len();
+        let inertial = dynamics == Dynamics::Inertial;
+        let predicted = if inertial {
+            Configuration {
+                position_m: (0..n)
+                    .map(|i| start.position_m[i] + dt_s * state.velocity_m_per_s[i])
+                    .collect(),
+                orientation: (0..n)
+                    .map(|i| {
+                        exp(&(dt_s * state.angular_velocity_rad_per_s[i])) * start.orientation[i]
+                    })
+                    .collect(),
+            }
+        } else {
+            start.clone()
+        };
+        let world = |i: usize, d: &Vector3<f64>| {
+            let r = start.orientation[i].to_rotation_matrix().into_inner();
+            r * Matrix3::from_diagonal(d) * r.transpose()
+        };
+        let inertia_world = (0..n).map(|i| world(i, &mech.inertia_body[i])).collect();
+        let (drag_linear, drag_angular) = if loads.drag.is_empty() || !inertial {
+            (vec![Matrix3::zeros(); n], vec![Matrix3::zeros(); n])
+        } else {
+            (
+                (0..n)
+                    .map(|i| world(i, &loads.drag[i].linear_n_s_per_m))
+                    .collect(),
+                (0..n)
+                    .map(|i| world(i, &loads.drag[i].angular_n_m_s))
+                    .collect(),
+            )
+        };
+        let damping = if inertial { damping_time_s } else { 0.0 };
+        let springs = body
+            .joints
+            .iter()
+            .zip(&mech.joints)
+            .map(|(joint, params)| {
+                let (p, c) = joint_frames(joint, params, &start);
+                let (theta_n, gap_n) = joint_strain(&p, &c);
+                JointSpring::with_damping(params, damping, dt_s, theta_n, gap_n)
+            })
+            .collect();
+        StepFrame {
+            start,
+            predicted,
+            inertia_world,
+            drag_linear,
+            drag_angular,
+            springs,
+        }
+    }
+
+    /// Φ at `config`; with `derivatives`, also fills `self.grad` and `self.tree`.
+    #[allow(clippy::too_many_arguments)]
+    fn assemble(
+        &mut self,
+        body: &Body,
+        mech: &Mechanics,
+        frame: &StepFrame,
+        config: &Configuration,
+        loads: &Loads,
+        dt_s: f64,
+        dynamics: Dynamics,
+        derivatives: bool,
+    ) -> f64 {
+        if derivatives {
+            self.tree.clear();
+            self.grad.iter_mut().for_each(|g| *g = Vector6::zeros());
+        }
+        let mut merit = 0.0;
+        let inertial = dynamics == Dynamics::Inertial;
+        for (i, seg) in body.segments.iter().enumerate() {
+            let x = config.position_m[i];
+            let q = config.orientation[i];
+            let mut g = Vector6::zeros();
+            let mut h = Matrix6::zeros();
+            // Potentials linear in the pose are measured from the step start (rounding).
+            let dx0 = x - frame.start.position_m[i];
+            let weight = seg.mass_kg * loads.gravity_m_per_s2;
+            merit -= weight.dot(&dx0);
+            g.fixed_rows_mut::<3>(0).sub_assign(&weight);
+            let m_world = q * seg.moment_body_am2;
+            let m_start = frame.start.orientation[i] * seg.moment_body_am2;
+            merit -= loads.field_t.dot(&(m_world - m_start));
+            g.fixed_rows_mut::<3>(3)
+                .sub_assign(&m_world.cross(&loads.field_t));
+            h.fixed_view_mut::<3, 3>(3, 3)
+                .sub_assign(&rotated_vector_hessian(&loads.field_t, &m_world));
+            if inertial {
+                let inv_dt2 = 1.0 / (dt_s * dt_s);
+                let dx = x - frame.predicted.position_m[i];
+                merit += 0.5 * seg.mass_kg * inv_dt2 * dx.norm_squared();
+                g.fixed_rows_mut::<3>(0)
+                    .add_assign(&(seg.mass_kg * inv_dt2 * dx));
+                h.fixed_view_mut::<3, 3>(0, 0)
+                    .add_assign(&(Matrix3::identity() * seg.mass_kg * inv_dt2));
+                let psi = log(&(q * frame.predicted.orientation[i].inverse()));
+                add_rotational_quadratic(
+                    &mut merit,
+                    &mut g,
+                    &mut h,
+                    &psi,
+                    &(frame.inertia_world[i] * inv_dt2),
+                );
+                let c = &frame.drag_linear[i];
+                merit += 0.5 / dt_s * dx0.dot(&(c * dx0));
+                g.fixed_rows_mut::<3>(0).add_assign(&(c * dx0 / dt_s));
+                h.fixed_view_mut::<3, 3>(0, 0).add_assign(&(c / dt_s));
+                let chi = log(&(q * frame.start.orientation[i].inverse()));
+                add_rotational_quadratic(
+                    &mut merit,
+                    &mut g,
+                    &mut h,
+                    &chi,
+                    &(frame.drag_angular[i] / dt_s),
+                );
+            }
+            if derivatives {
+                self.grad[i] += g;
+                self.tree.diag[i] += h;
+            }
+        }
+        for ((joint, params), spring) in body.joints.iter().zip(&mech.joints).zip(&frame.springs) {
+            let (p, c) = joint_frames(joint, params, config);
+            let eval = evaluate_joint(spring, &p, &c, derivatives);
+            merit += eval.energy_j;
+            if derivatives {
+                self.grad[joint.child] += eval.grad_child;
+                self.tree.diag[joint.child] += eval.h_cc;
+                if let Some(pb) = joint.parent_body() {
+                    self.grad[pb] += eval.grad_parent;
+                    self.tree.diag[pb] += eval.h_pp;
+                    self.tree.coupling[joint.child] += eval.h_cp;
+                }
+            }
+        }
+        merit
+    }
+
+    /// Solve H p = rhs in place, shifting the diagonal until H is positive definite.
+    /// Returns whether a shift was needed.
+    fn solve_regularised(&mut self, rhs: &mut [Vector6<f64>]) -> bool {
+        let original: Vec<Vector6<f64>> = rhs.to_vec();
+        if self.tree.solve(rhs).is_ok() {
+            return false;
+        }
+        // Shift scale per DOF kind: the mean diagonal of translations and of rotations.
+        let n = self.tree.len() as f64;
+        let mut scale = [0.0; 6];
+        for block in &self.tree.diag {
+            for (k, s) in scale.iter_mut().enumerate() {
+                *s += block[(k, k)].abs() / n;
+            }
+        }
+        let mut factor = 1e-8;
+        loop {
+            let shift: [f64; 6] = std::array::from_fn(|k| factor * scale[k].max(f64::MIN_POSITIVE));
+            self.tree.add_diagonal(&shift);
+            rhs.copy_from_slice(&original);
+            if self.tree.solve(rhs).is_ok() {
+                return true;
+            }
+            factor *= 10.0;
+        }
+    }
+}
+
+/// Add ½ ψᵀ K ψ with ψ = log(R R_refᵀ) to Φ, its exact gradient J_l⁻ᵀ(ψ) K ψ, and the
+/// Gauss–Newton Hessian J_l⁻ᵀ K J_l⁻¹.
+fn add_rotational_quadratic(
+    merit: &mut f64,
+    g: &mut Vector6<f64>,
+    h: &mut Matrix6<f64>,
+    psi: &Vector3<f64>,
+    k: &Matrix3<f64>,
+) {
+    let k_psi = k * psi;
+    *merit += 0.5 * psi.dot(&k_psi);
+    let jl_inv = left_jacobian_inverse(psi);
+    g.fixed_rows_mut::<3>(3)
+        .add_assign(&(jl_inv.transpose() * k_psi));
+    h.fixed_view_mut::<3, 3>(3, 3)
+        .add_assign(&(jl_inv.transpose() * k * jl_inv));
+}
+
+/// World frames of both sides of a joint.
+fn joint_frames(
+    joint: &super::body::Joint,
+    params: &JointParams,
+    config: &Configuration,
+) -> (ParentFrame, ChildFrame) {
+    let parent = match &joint.parent {
+        Attachment::World { position_m, frame } => ParentFrame {
+            point_m: *position_m,
+            frame: *frame,
+            arm_m: Vector3::zeros(),
+        },
+        Attachment::SegmentTip(p) => {
+            let arm = config.orientation[*p] * params.parent_offset_m;
+            ParentFrame {
+                point_m: config.position_m[*p] + arm,
+                frame: config.orientation[*p],
+                arm_m: arm,
+            }
+        }
+        Attachment::Rigid { body, frame, .. } => {
+            let arm = config.orientation[*body] * params.parent_offset_m;
+            ParentFrame {
+                point_m: config.position_m[*body] + arm,
+                frame: config.orientation[*body] * frame,
+                arm_m: arm,
+            }
+        }
+    };
+    let q = config.orientation[joint.child];
+    let arm = q * params.child_offset_m;
+    let child = ChildFrame {
+        point_m: config.position_m[joint.child] + arm,
+        orientation: q,
+        arm_m: arm,
+    };
+    (parent, child)
+}
+
+/// trial = config ⊕ α·direction.
+fn apply(
+    config: &Configuration,
+    direction: &[Vector6<f64>],
+    alpha: f64,
+    trial: &mut Configuration,
+) {
+    for (i, p) in direction.iter().enumerate() {
+        trial.position_m[i] = config.position_m[i] + alpha * p.fixed_rows::<3>(0);
+        let q = exp(&(alpha * p.fixed_rows::<3>(3))) * config.orientation[i];
+        // Renormalise so that rounding does not accumulate over millions of steps.
+        trial.orientation[i] = UnitQuaternion::new_normalize(q.into_inner());
+    }
+}
+
+use std::ops::{AddAssign, SubAssign};
