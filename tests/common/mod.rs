@@ -1,0 +1,176 @@
+//! Shared builders for the model tests.
+#![allow(dead_code)]
+
+use gelsim::model::body::{Body, Sheet};
+use gelsim::model::eigenstrain::RestShapeState;
+use gelsim::model::integrator::{
+    BodyState, Configuration, Dynamics, Loads, Mechanics, NewtonSettings, Stepper,
+};
+use gelsim::model::material::Material;
+use nalgebra::Vector3;
+
+/// A clamped magnetic cantilever in vacuum without gravity.
+pub struct Cantilever {
+    pub body: Body,
+    pub mech: Mechanics,
+    pub state: BodyState,
+    pub stepper: Stepper,
+    pub length_m: f64,
+}
+
+pub const LENGTH_M: f64 = 0.015;
+pub const WIDTH_M: f64 = 0.005;
+pub const THICKNESS_M: f64 = 0.0005;
+
+impl Cantilever {
+    pub fn new(segments: usize) -> Self {
+        let material = Material::sp1();
+        let sheet = Sheet {
+            thickness_m: THICKNESS_M,
+            wire_angle_rad: 0.0,
+        };
+        let body = Body::strip(&material, sheet, LENGTH_M, WIDTH_M, segments, true);
+        let rest = vec![RestShapeState::flat(); segments];
+        let mech = Mechanics::new(&body, &rest);
+        let placement = body.strip_placement();
+        let state = BodyState::at_rest(Configuration {
+            position_m: placement.position_m,
+            orientation: placement.orientation,
+        });
+        let stepper = Stepper::new(&body);
+        Cantilever {
+            body,
+            mech,
+            state,
+            stepper,
+            length_m: LENGTH_M,
+        }
+    }
+
+    /// Out-of-plane bending stiffness EI of the section, N·m².
+    pub fn bending_stiffness(&self) -> f64 {
+        let s = &self.body.segments[0];
+        s.axial_modulus_pa * s.width_m * s.thickness_m.powi(3) / 12.0
+    }
+
+    /// Field magnitude (T) that gives β = A M B L² / EI.
+    pub fn field_for_beta(&self, beta: f64) -> f64 {
+        let s = &self.body.segments[0];
+        let moment_per_length = s.moment_body_am2.norm() / s.length_m; // = A M
+        beta * self.bending_stiffness() / (moment_per_length * self.length_m.powi(2))
+    }
+
+    /// Static equilibrium under a uniform field (no gravity).
+    pub fn solve_static(&mut self, field_t: Vector3<f64>) -> bool {
+        let loads = Loads {
+            field_t,
+            gravity_m_per_s2: Vector3::zeros(),
+            drag: &[],
+        };
+        let settings = NewtonSettings {
+            tolerance: 1e-12,
+            max_iterations: 500,
+        };
+        let stats = self.stepper.step(
+            &self.body,
+            &self.mech,
+            0.0,
+            &mut self.state,
+            &loads,
+            1.0,
+            Dynamics::QuasiStatic,
+            &settings,
+        );
+        stats.converged
+    }
+
+    /// Tip tangent angle in the x–z plane, rad (positive toward +z).
+    pub fn tip_angle(&self) -> f64 {
+        let q = self.state.config.orientation.last().unwrap();
+        let t = q * Vector3::x();
+        t.z.atan2(t.x)
+    }
+
+    /// Tip point (free end of the last segment) over L.
+    pub fn tip_over_length(&self) -> Vector3<f64> {
+        let i = self.body.segments.len() - 1;
+        let q = self.state.config.orientation[i];
+        let tip = self.state.config.position_m[i]
+            + q * Vector3::new(0.5 * self.mech.length_m[i], 0.0, 0.0);
+        tip / self.length_m
+    }
+}
+
+/// Independent reference: the hard-magnetic elastica θ'' + β sin(φ − θ) = 0 on s ∈ [0, 1],
+/// θ(0) = 0, θ'(1) = 0, by shooting on θ'(0) with RK4 (4000 steps, error ~1e-13). Of all
+/// shooting roots in the scanned range, the one of least energy
+/// ∫ ½θ'² − β cos(φ − θ) ds (the stable equilibrium) is returned.
+pub struct Elastica {
+    pub tip_angle: f64,
+    pub tip_x: f64,
+    pub tip_y: f64,
+}
+
+/// Integrate from θ'(0) = c; returns (θ, θ', x, y, energy) at s = 1.
+fn shoot(beta: f64, phi: f64, c: f64) -> [f64; 5] {
+    let n = 4000;
+    let h = 1.0 / n as f64;
+    let f = |y: [f64; 5]| {
+        [
+            y[1],
+            -beta * (phi - y[0]).sin(),
+            y[0].cos(),
+            y[0].sin(),
+            0.5 * y[1] * y[1] - beta * (phi - y[0]).cos(),
+        ]
+    };
+    let mut y = [0.0, c, 0.0, 0.0, 0.0];
+    for _ in 0..n {
+        let add = |a: [f64; 5], b: [f64; 5], s: f64| {
+            std::array::from_fn::<f64, 5, _>(|k| a[k] + s * b[k])
+        };
+        let k1 = f(y);
+        let k2 = f(add(y, k1, 0.5 * h));
+        let k3 = f(add(y, k2, 0.5 * h));
+        let k4 = f(add(y, k3, h));
+        y = std::array::from_fn(|k| y[k] + h / 6.0 * (k1[k] + 2.0 * k2[k] + 2.0 * k3[k] + k4[k]));
+    }
+    y
+}
+
+/// Solve the elastica with θ'(0) searched in `c_range` (scanned, then bisected).
+pub fn elastica(beta: f64, phi: f64, c_range: (f64, f64)) -> Elastica {
+    let g = |c: f64| shoot(beta, phi, c)[1];
+    let scan = 400;
+    let (lo, hi) = c_range;
+    let mut best: Option<[f64; 5]> = None;
+    let mut a = lo;
+    let mut ga = g(a);
+    for k in 1..=scan {
+        let b = lo + (hi - lo) * k as f64 / scan as f64;
+        let gb = g(b);
+        if ga * gb <= 0.0 {
+            let (mut l, mut r) = (a, b);
+            for _ in 0..200 {
+                let m = 0.5 * (l + r);
+                if g(l) * g(m) <= 0.0 {
+                    r = m;
+                } else {
+                    l = m;
+                }
+            }
+            let y = shoot(beta, phi, 0.5 * (l + r));
+            if best.is_none_or(|bst| y[4] < bst[4]) {
+                best = Some(y);
+            }
+        }
+        a = b;
+        ga = gb;
+    }
+    let y = best.expect("no shooting root in range");
+    Elastica {
+        tip_angle: y[0],
+        tip_x: y[2],
+        tip_y: y[3],
+    }
+}
