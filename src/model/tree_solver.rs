@@ -152,10 +152,10 @@ mod tests {
                 .wrapping_add(1442695040888963407);
             ((seed >> 11) as f64 / (1u64 << 53) as f64) - 0.5
         };
-        for i in 0..n {
+        for (i, p) in parent.iter().enumerate() {
             let a = Matrix6::from_fn(|_, _| rnd());
             tree.diag[i] = a * a.transpose() + Matrix6::identity() * 8.0;
-            if parent[i].is_some() {
+            if p.is_some() {
                 tree.coupling[i] = Matrix6::from_fn(|_, _| rnd());
             }
         }
