@@ -4,3 +4,4 @@
 //! light → photochemistry → swelling → eigenstrain → elastic + magnetic → integrator.
 pub mod constants;
 pub mod material;
+pub mod swelling;
