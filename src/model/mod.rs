@@ -3,5 +3,7 @@
 //! One file per physical stage, called by the stepper in `sim` in a fixed order:
 //! light → photochemistry → swelling → eigenstrain → elastic + magnetic → integrator.
 pub mod constants;
+pub mod layers;
 pub mod material;
+pub mod photochem;
 pub mod swelling;
