@@ -7,3 +7,4 @@ pub mod layers;
 pub mod material;
 pub mod photochem;
 pub mod swelling;
+pub mod eigenstrain;
