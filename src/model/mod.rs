@@ -3,8 +3,8 @@
 //! One file per physical stage, called by the stepper in `sim` in a fixed order:
 //! light → photochemistry → swelling → eigenstrain → elastic + magnetic → integrator.
 pub mod constants;
+pub mod eigenstrain;
 pub mod layers;
 pub mod material;
 pub mod photochem;
 pub mod swelling;
-pub mod eigenstrain;
