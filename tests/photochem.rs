@@ -34,7 +34,7 @@ fn lambert_w(x: f64) -> f64 {
 #[test]
 fn lambert_w_inverts_w_exp_w() {
     for x in [
-        0.0, 1e-300, 1e-12, 1e-3, 0.5, 1.0, 2.718, 10.0, 1e3, 1e10, 1e27, 1e100,
+        0.0, 1e-300, 1e-12, 1e-3, 0.5, 1.0, 2.7, 10.0, 1e3, 1e10, 1e27, 1e100,
     ] {
         let w = lambert_w(x);
         let back = w * w.exp();
