@@ -160,11 +160,11 @@ mod tests {
             }
         }
         let mut dense = DMatrix::zeros(6 * n, 6 * n);
-        for i in 0..n {
+        for (i, parent_of_i) in parent.iter().enumerate() {
             dense
                 .view_mut((6 * i, 6 * i), (6, 6))
                 .copy_from(&tree.diag[i]);
-            if let Some(p) = parent[i] {
+            if let Some(p) = *parent_of_i {
                 dense
                     .view_mut((6 * i, 6 * p), (6, 6))
                     .copy_from(&tree.coupling[i]);
