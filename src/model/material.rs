@@ -3,9 +3,7 @@
 //! Every calibrated or doubtful number lives here, in a named preset with its source
 //! (DESIGN.md §4, "parameter facts"); nothing else in the code carries material numbers.
 
-use super::constants::{
-    AVOGADRO_PER_MOL, BOLTZMANN_J_PER_K, LIGHT_SPEED_M_PER_S, PLANCK_J_S,
-};
+use super::constants::{AVOGADRO_PER_MOL, BOLTZMANN_J_PER_K, LIGHT_SPEED_M_PER_S, PLANCK_J_S};
 use serde::Serialize;
 
 /// Whether a molar absorptivity is given for base-e or base-10 Beer–Lambert decay.
@@ -188,7 +186,9 @@ impl Material {
     pub fn natural_absorptivity_m2_per_mol(&self) -> f64 {
         match self.absorptivity_base {
             AbsorptivityBase::Natural => self.molar_absorptivity_m2_per_mol,
-            AbsorptivityBase::Decadic => self.molar_absorptivity_m2_per_mol * std::f64::consts::LN_10,
+            AbsorptivityBase::Decadic => {
+                self.molar_absorptivity_m2_per_mol * std::f64::consts::LN_10
+            }
         }
     }
 
@@ -210,9 +210,8 @@ mod tests {
         // DESIGN.md §4: k_B T/(v_m N_x) = 5486 Pa; rounding of the quoted value → 1 Pa.
         assert!((m.dry_network_modulus_pa() - 5486.0).abs() < 1.0);
         // Optical depth ε' c_ref h of a 0.5 mm sheet ≈ 69 (DESIGN.md §4.1), quoted to 2 digits.
-        let depth = m.natural_absorptivity_m2_per_mol()
-            * m.chromophore_concentration_mol_per_m3()
-            * 0.5e-3;
+        let depth =
+            m.natural_absorptivity_m2_per_mol() * m.chromophore_concentration_mol_per_m3() * 0.5e-3;
         assert!((depth - 69.0).abs() < 0.5, "optical depth {depth}");
     }
 
