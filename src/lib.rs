@@ -3,3 +3,4 @@
 //! Layering (DESIGN.md §2): `scene` (YAML) → [`model`] (pure physics, no I/O) →
 //! `sim` (stepper, sub-model choice, observations) → adapters (`cli`).
 pub mod model;
+pub mod scene;

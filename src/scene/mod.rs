@@ -1,0 +1,172 @@
+//! Scene files: the YAML schema, parsing and validation (DESIGN.md §2, §3, §5).
+//!
+//! A pure data layer: [`Scene::from_yaml_str`] and [`Scene::load`] parse *and* validate,
+//! so every `Scene` they return is in range, with unit directions, intensities in W/m² and
+//! orthonormal rotation bases. SI units throughout; every key names its unit.
+//! (The types also implement `Deserialize` so they can be serialised back; deserialising
+//! them directly skips validation — load scenes through `Scene` instead.)
+
+mod error;
+mod field;
+mod hints;
+mod light;
+mod material;
+mod robot;
+mod solver;
+mod tagged;
+mod validate;
+
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+pub use error::{SceneError, Violation};
+pub use field::{Constant, FieldSpec, Oscillating, Plane, Program, ProgramStep, Rotating, Sense};
+pub use light::{Light, Spot, W_PER_M2_PER_MW_PER_CM2};
+pub use material::MaterialSpec;
+pub use robot::{Clamp, Robot, Strip, Walker};
+pub use solver::Solver;
+
+use crate::model::constants::STANDARD_GRAVITY_M_PER_S2;
+use crate::model::material::Material;
+use validate::{Checker, Range};
+
+/// Simulated duration, s.
+const DURATION_S: Range = Range::open_closed(0.0, 1e6, "s");
+/// Largest |g|, m/s².
+const MAX_GRAVITY_M_PER_S2: f64 = 100.0;
+
+/// A whole scene: robot, gel, lights, field, environment, solver and sub-model switches.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scene {
+    /// Non-empty name.
+    pub name: String,
+    /// Free text.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub description: Option<String>,
+    /// Simulated time, s, (0, 1e6].
+    pub duration_s: f64,
+    /// The body.
+    pub robot: Robot,
+    /// The gel.
+    pub material: MaterialSpec,
+    /// Light sources; default none.
+    #[serde(default)]
+    pub lights: Vec<Light>,
+    /// Applied magnetic field; default off.
+    #[serde(default)]
+    pub field: FieldSpec,
+    /// Surroundings; default standard gravity.
+    #[serde(default)]
+    pub environment: Environment,
+    /// Numerical settings; defaults in [`Solver::default`].
+    #[serde(default)]
+    pub solver: Solver,
+    /// Sub-model switches; default all auto.
+    #[serde(default)]
+    pub models: Models,
+}
+
+/// The surroundings of the robot.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Environment {
+    /// Gravitational acceleration, m/s², |g| <= 100; default (0, 0, −9.80665).
+    pub gravity_m_per_s2: [f64; 3],
+}
+
+impl Default for Environment {
+    fn default() -> Self {
+        Environment {
+            gravity_m_per_s2: [0.0, 0.0, -STANDARD_GRAVITY_M_PER_S2],
+        }
+    }
+}
+
+/// Per-sub-model choice (DESIGN.md §5): `auto` lets the engine infer from the scene.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Models {
+    /// Light absorption and spiropyran photoisomerisation.
+    pub photochemistry: Switch,
+    /// Swelling kinetics.
+    pub swelling: Switch,
+    /// Magnetic torques on the nanowires.
+    pub magnetics: Switch,
+    /// Weight of the body.
+    pub gravity: Switch,
+}
+
+/// Whether a sub-model runs.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Switch {
+    /// The engine decides from the scene (e.g. no lights → no photochemistry).
+    #[default]
+    Auto,
+    /// Always run.
+    On,
+    /// Never run.
+    Off,
+}
+
+impl Scene {
+    /// Parse and validate a scene from YAML text.
+    pub fn from_yaml_str(text: &str) -> Result<Scene, SceneError> {
+        let mut scene: Scene = serde_norway::from_str(text).map_err(|e| SceneError::syntax(&e))?;
+        scene.validate()?;
+        Ok(scene)
+    }
+
+    /// Read, parse and validate a scene file; errors name the path.
+    pub fn load(path: &Path) -> Result<Scene, SceneError> {
+        let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Scene::from_yaml_str(&text).map_err(|e| e.in_file(path))
+    }
+
+    /// The scene as YAML (normalised: W/m², unit vectors, defaults written out).
+    pub fn to_yaml(&self) -> String {
+        serde_norway::to_string(self).expect("a scene always serialises to YAML")
+    }
+
+    /// The gel: the preset with the scene's overrides applied.
+    pub fn material(&self) -> Material {
+        self.material.resolve()
+    }
+
+    /// Check every value, normalise vectors and units, and report all problems at once.
+    fn validate(&mut self) -> Result<(), SceneError> {
+        let mut c = Checker::default();
+        if self.name.trim().is_empty() {
+            c.fail(
+                "name",
+                Some(format!("{:?}", self.name)),
+                "must be a non-empty name",
+            );
+        }
+        c.range("duration_s", self.duration_s, DURATION_S);
+        let thickness_ok = c.within("robot", |c| self.robot.check(c));
+        c.within("material", |c| self.material.check(c));
+        light::check_all(&mut self.lights, &mut c);
+        c.within("field", |c| self.field.check(c));
+        c.within("environment", |c| {
+            let g = &self.environment.gravity_m_per_s2;
+            c.magnitude("gravity_m_per_s2", g, MAX_GRAVITY_M_PER_S2, "m/s²");
+        });
+        let thickness_m = thickness_ok.then(|| self.robot.thickness_m());
+        c.within("solver", |c| self.solver.check(c, thickness_m));
+        let violations = c.finish();
+        if violations.is_empty() {
+            Ok(())
+        } else {
+            Err(SceneError::Invalid {
+                file: None,
+                violations,
+            })
+        }
+    }
+}

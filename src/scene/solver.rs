@@ -1,0 +1,66 @@
+//! Step sizes, chemistry grid and Newton settings.
+
+use serde::{Deserialize, Serialize};
+
+use super::validate::{Bound, Checker, Range};
+
+/// Mechanics step, s.
+const DT_S: Range = Range::new(Bound::Open(1e-7), Bound::Closed(1.0), "s");
+/// Smallest and largest chemistry step, s.
+const CHEMISTRY_DT_MIN_S: f64 = 1e-6;
+const CHEMISTRY_DT_MAX_S: f64 = 100.0;
+/// Newton residual tolerance, dimensionless.
+const NEWTON_TOLERANCE: Range = Range::open_closed(0.0, 1e-2, "");
+
+/// Numerical settings; every key has a default.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Solver {
+    /// Mechanics time step, s, (1e-7, 1]; default 1e-3.
+    pub dt_s: f64,
+    /// Chemistry/swelling time step, s, (1e-6, 100] and >= `dt_s`; default 0.1.
+    pub chemistry_dt_s: f64,
+    /// Layers through the thickness for light and chemistry, 2..=1000; default 40.
+    pub chemistry_layers: u32,
+    /// Thickness of the first (lit) layer of the graded grid, m, (0, thickness);
+    /// default 1e-6.
+    pub first_layer_m: f64,
+    /// Newton residual tolerance, dimensionless, (0, 1e-2]; default 1e-9.
+    pub newton_tolerance: f64,
+    /// Newton iteration limit, 1..=1000; default 50.
+    pub max_newton_iterations: u32,
+}
+
+impl Default for Solver {
+    fn default() -> Self {
+        Solver {
+            dt_s: 1e-3,
+            chemistry_dt_s: 0.1,
+            chemistry_layers: 40,
+            first_layer_m: 1e-6,
+            newton_tolerance: 1e-9,
+            max_newton_iterations: 50,
+        }
+    }
+}
+
+impl Solver {
+    /// Check every value; `thickness_m` is the robot's, if valid.
+    pub(crate) fn check(&self, c: &mut Checker, thickness_m: Option<f64>) {
+        let dt_ok = c.range("dt_s", self.dt_s, DT_S);
+        let chemistry = if dt_ok && self.dt_s > CHEMISTRY_DT_MIN_S {
+            Range::closed(self.dt_s, CHEMISTRY_DT_MAX_S, "s").because("at least solver.dt_s")
+        } else {
+            Range::open_closed(CHEMISTRY_DT_MIN_S, CHEMISTRY_DT_MAX_S, "s")
+        };
+        c.range("chemistry_dt_s", self.chemistry_dt_s, chemistry);
+        c.count("chemistry_layers", self.chemistry_layers, 2, 1000);
+        let first_layer = match thickness_m {
+            Some(h) => Range::open(0.0, h, "m").because("thinner than robot.thickness_m"),
+            None => Range::positive("m"),
+        };
+        c.range("first_layer_m", self.first_layer_m, first_layer);
+        c.range("newton_tolerance", self.newton_tolerance, NEWTON_TOLERANCE);
+        c.count("max_newton_iterations", self.max_newton_iterations, 1, 1000);
+    }
+}
