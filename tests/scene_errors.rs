@@ -498,3 +498,38 @@ fn file_errors_name_the_path() {
     std::fs::remove_dir_all(&dir).unwrap();
     assert_mentions(&msg, &["bad.yaml: robot.segments = 0"]);
 }
+
+#[test]
+fn walker_limits_and_thickness_cross_check() {
+    let walker = std::fs::read_to_string("tests/data/walker_lit.yaml").unwrap();
+    let text = walker
+        .replace("segments_per_limb: 12", "segments_per_limb: 501")
+        .replace("models:", "solver:\n  first_layer_m: 0.001\nmodels:");
+    let msg = error(&text);
+    assert_mentions(
+        &msg,
+        &[
+            "robot.segments_per_limb = 501: must be an integer in [1, 500]",
+            "solver.first_layer_m = 0.001: must be in (0, 0.0005) m",
+        ],
+    );
+}
+
+#[test]
+fn zero_oscillation_axis_and_extra_keys_on_off() {
+    let program = std::fs::read_to_string("tests/data/strip_program.yaml").unwrap();
+    let msg = error(&program.replace("axis: [0, 0, 2]", "axis: [0, 0, 0]"));
+    assert_eq!(
+        msg,
+        "field.steps[1].field.axis = [0, 0, 0]: must be a non-zero vector"
+    );
+    let msg = error(&program.replace("{kind: off}", "{kind: off, amplitude_t: 1}"));
+    assert_mentions(
+        &msg,
+        &[
+            "field.steps[3].field",
+            "unknown field `amplitude_t`",
+            "line",
+        ],
+    );
+}

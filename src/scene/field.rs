@@ -98,10 +98,13 @@ pub struct Rotating {
     /// Turning sense; default ccw (u toward v).
     #[serde(default)]
     pub sense: Sense,
+    /// Named rotation plane; exclusive with `basis_u`/`basis_v`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     plane: Option<Plane>,
+    /// Direction of B at phase 0, dimensionless; unit vector after loading.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     basis_u: Option<[f64; 3]>,
+    /// Second in-plane direction, dimensionless; made orthonormal to u after loading.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     basis_v: Option<[f64; 3]>,
 }

@@ -113,6 +113,17 @@ pub enum Switch {
 
 impl Scene {
     /// Parse and validate a scene from YAML text.
+    ///
+    /// ```
+    /// use gelsim::scene::Scene;
+    /// let text = "name: demo\nduration_s: 10\nmaterial: {preset: sp1}\n\
+    ///             robot: {kind: strip, length_m: 0.03, width_m: 0.005, \
+    ///                     thickness_m: 0.0005, segments: 0}\n";
+    /// let err = Scene::from_yaml_str(text).unwrap_err();
+    /// assert_eq!(err.to_string(), "robot.segments = 0: must be an integer in [1, 2000]");
+    /// let ok = Scene::from_yaml_str(&text.replace("segments: 0", "segments: 20")).unwrap();
+    /// assert_eq!(ok.material().name, "sp1");
+    /// ```
     pub fn from_yaml_str(text: &str) -> Result<Scene, SceneError> {
         let mut scene: Scene = serde_norway::from_str(text).map_err(|e| SceneError::syntax(&e))?;
         scene.validate()?;
