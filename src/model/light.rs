@@ -86,9 +86,15 @@ mod tests {
     fn lit_face_follows_the_beam_direction() {
         let up = Vector3::z();
         let down_beam = source(-Vector3::z());
-        assert_eq!(face_irradiance(&[down_beam], &Vector3::zeros(), &up, 0.0), (100.0, 0.0));
+        assert_eq!(
+            face_irradiance(&[down_beam], &Vector3::zeros(), &up, 0.0),
+            (100.0, 0.0)
+        );
         let up_beam = source(Vector3::z());
-        assert_eq!(face_irradiance(&[up_beam.clone()], &Vector3::zeros(), &up, 0.0), (0.0, 100.0));
+        assert_eq!(
+            face_irradiance(&[up_beam.clone()], &Vector3::zeros(), &up, 0.0),
+            (0.0, 100.0)
+        );
         // 60° incidence on the bottom face: cos = 0.5.
         let slanted = source(Vector3::new(3f64.sqrt() / 2.0, 0.0, 0.5));
         let (top, bottom) = face_irradiance(&[slanted, up_beam], &Vector3::zeros(), &up, 0.0);

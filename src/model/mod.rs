@@ -10,6 +10,7 @@ pub mod elastic;
 pub mod field;
 pub mod integrator;
 pub mod layers;
+pub mod light;
 pub mod material;
 pub mod photochem;
 pub mod so3;
