@@ -1,0 +1,275 @@
+//! The simulation: a scene's body, chemistry and loads advanced in a fixed order
+//! (chemistry when due → field at the step end → implicit mechanics step).
+
+pub mod build;
+pub mod chemistry;
+pub mod observation;
+pub mod submodels;
+
+use crate::model::body::Body;
+use crate::model::eigenstrain::RestShapeState;
+use crate::model::field::FieldProgram;
+use crate::model::integrator::{
+    BodyState, Configuration, Dynamics, Loads, Mechanics, NewtonSettings, StepStats, Stepper,
+};
+use crate::model::layers::LayerGrid;
+use crate::model::light::LightSource;
+use crate::model::material::Material;
+use crate::scene::Scene;
+use chemistry::Chemistry;
+use nalgebra::Vector3;
+use observation::{Observation, observe};
+use serde::Serialize;
+use submodels::SubModels;
+
+/// Why a simulation cannot be built or cannot go on.
+#[derive(Debug, thiserror::Error)]
+pub enum SimError {
+    /// The scene asks for contradictory sub-models.
+    #[error("{0}")]
+    SubModels(#[from] submodels::Conflict),
+    /// The state stopped being finite.
+    #[error(
+        "diverged at step {step} (t = {time_s} s): {quantity} of segment {segment} is not finite; try a smaller solver.dt_s"
+    )]
+    Diverged {
+        /// Step number.
+        step: u64,
+        /// Sim time, s.
+        time_s: f64,
+        /// Which quantity.
+        quantity: &'static str,
+        /// Which segment.
+        segment: usize,
+    },
+}
+
+/// Running totals of the Newton solver.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+pub struct SolverHealth {
+    /// Mechanics steps taken.
+    pub steps: u64,
+    /// Newton iterations over all steps.
+    pub newton_iterations: u64,
+    /// Most iterations in one step.
+    pub max_newton_iterations: usize,
+    /// Steps that hit the iteration cap before the tolerance.
+    pub unconverged_steps: u64,
+    /// Steps whose Hessian needed a Levenberg–Marquardt shift.
+    pub regularised_steps: u64,
+}
+
+impl SolverHealth {
+    fn record(&mut self, stats: &StepStats) {
+        self.steps += 1;
+        self.newton_iterations += stats.iterations as u64;
+        self.max_newton_iterations = self.max_newton_iterations.max(stats.iterations);
+        self.unconverged_steps += u64::from(!stats.converged);
+        self.regularised_steps += u64::from(stats.regularised);
+    }
+}
+
+/// A runnable simulation of one robot.
+#[derive(Debug, Clone)]
+pub struct Simulation {
+    body: Body,
+    mech: Mechanics,
+    state: BodyState,
+    stepper: Stepper,
+    material: Material,
+    chemistry: Option<Chemistry>,
+    flat_rest: Vec<RestShapeState>,
+    lights: Vec<LightSource>,
+    field: FieldProgram,
+    gravity_m_per_s2: Vector3<f64>,
+    dt_s: f64,
+    newton: NewtonSettings,
+    submodels: SubModels,
+    time_s: f64,
+    health: SolverHealth,
+}
+
+impl Simulation {
+    /// Build from a validated scene.
+    pub fn from_scene(scene: &Scene) -> Result<Self, SimError> {
+        let submodels = SubModels::choose(scene)?;
+        let material = scene.material();
+        let (body, placement) = build::body_and_placement(&scene.robot, &material);
+        let n = body.segments.len();
+        let flat_rest = vec![RestShapeState::flat(); n];
+        let chemistry = submodels.photochemistry.active.then(|| {
+            let grid = LayerGrid::graded(
+                scene.robot.thickness_m(),
+                scene.solver.chemistry_layers as usize,
+                scene.solver.first_layer_m,
+            );
+            let photoactive: Vec<bool> = body.segments.iter().map(|s| s.photoactive).collect();
+            Chemistry::new(
+                &material,
+                grid,
+                &photoactive,
+                scene.solver.chemistry_dt_s,
+                submodels.swelling.active,
+            )
+        });
+        let mech = Mechanics::new(&body, &flat_rest);
+        let stepper = Stepper::new(&body);
+        let gravity_m_per_s2 = if submodels.gravity.active {
+            Vector3::from(scene.environment.gravity_m_per_s2)
+        } else {
+            Vector3::zeros()
+        };
+        Ok(Simulation {
+            state: BodyState::at_rest(Configuration {
+                position_m: placement.position_m,
+                orientation: placement.orientation,
+            }),
+            mech,
+            stepper,
+            material,
+            chemistry,
+            flat_rest,
+            lights: scene.lights.iter().map(build::light_source).collect(),
+            field: if submodels.magnetics.active {
+                build::field_program(&scene.field)
+            } else {
+                FieldProgram::Off
+            },
+            gravity_m_per_s2,
+            dt_s: scene.solver.dt_s,
+            newton: NewtonSettings {
+                tolerance: scene.solver.newton_tolerance,
+                max_iterations: scene.solver.max_newton_iterations as usize,
+            },
+            submodels,
+            time_s: 0.0,
+            health: SolverHealth::default(),
+            body,
+        })
+    }
+
+    /// Advance one mechanics step (and the chemistry when it is due).
+    pub fn step(&mut self) -> Result<StepStats, SimError> {
+        if let Some(chem) = &mut self.chemistry
+            && chem.advance_if_due(self.time_s, &self.lights, &self.state.config)
+        {
+            self.mech = Mechanics::new(&self.body, chem.rest());
+        }
+        let t_end = self.time_s + self.dt_s;
+        let loads = Loads {
+            field_t: self.field.at(t_end),
+            gravity_m_per_s2: self.gravity_m_per_s2,
+            drag: &[],
+        };
+        let stats = self.stepper.step(
+            &self.body,
+            &self.mech,
+            self.material.damping_time_s,
+            &mut self.state,
+            &loads,
+            self.dt_s,
+            Dynamics::Inertial,
+            &self.newton,
+        );
+        self.time_s = t_end;
+        self.health.record(&stats);
+        self.check_finite()?;
+        Ok(stats)
+    }
+
+    /// Run until sim time reaches `until_s`, calling `progress(time_s)` every step.
+    pub fn run_until(
+        &mut self,
+        until_s: f64,
+        mut progress: impl FnMut(f64),
+    ) -> Result<(), SimError> {
+        while self.time_s + 0.5 * self.dt_s < until_s {
+            self.step()?;
+            progress(self.time_s);
+        }
+        Ok(())
+    }
+
+    fn check_finite(&self) -> Result<(), SimError> {
+        let c = &self.state.config;
+        let bad = |quantity: &'static str, segment: usize| SimError::Diverged {
+            step: self.health.steps,
+            time_s: self.time_s,
+            quantity,
+            segment,
+        };
+        for i in 0..c.position_m.len() {
+            if !c.position_m[i].iter().all(|v| v.is_finite()) {
+                return Err(bad("position", i));
+            }
+            if !c.orientation[i].coords.iter().all(|v| v.is_finite()) {
+                return Err(bad("orientation", i));
+            }
+        }
+        Ok(())
+    }
+
+    /// The observable state now.
+    pub fn observe(&self) -> Observation {
+        let sp = self.chemistry.as_ref().map_or(0.0, |c| {
+            let per_segment = c.mean_sp();
+            let active: Vec<f64> = per_segment
+                .iter()
+                .zip(&self.body.segments)
+                .filter(|(_, s)| s.photoactive)
+                .map(|(v, _)| *v)
+                .collect();
+            active.iter().sum::<f64>() / active.len().max(1) as f64
+        });
+        observe(
+            &self.body,
+            &self.mech,
+            &self.state.config,
+            self.time_s,
+            self.field.at(self.time_s),
+            sp,
+        )
+    }
+
+    /// Sim time, s.
+    pub fn time_s(&self) -> f64 {
+        self.time_s
+    }
+
+    /// Mechanics step, s.
+    pub fn dt_s(&self) -> f64 {
+        self.dt_s
+    }
+
+    /// Sub-model decisions.
+    pub fn submodels(&self) -> &SubModels {
+        &self.submodels
+    }
+
+    /// Solver totals.
+    pub fn health(&self) -> SolverHealth {
+        self.health
+    }
+
+    /// The rod network.
+    pub fn body(&self) -> &Body {
+        &self.body
+    }
+
+    /// Current configuration.
+    pub fn configuration(&self) -> &Configuration {
+        &self.state.config
+    }
+
+    /// Current rest shape of every piece.
+    pub fn rest_shapes(&self) -> &[RestShapeState] {
+        self.chemistry
+            .as_ref()
+            .map_or(&self.flat_rest, |c| c.rest())
+    }
+
+    /// Current mechanics (lengths, joint parameters).
+    pub fn mechanics(&self) -> &Mechanics {
+        &self.mech
+    }
+}

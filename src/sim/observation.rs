@@ -1,0 +1,119 @@
+//! What leaves the simulation: pose, leg span, limb shapes (DESIGN §2: one Observation type).
+
+use crate::model::body::Body;
+use crate::model::integrator::{Configuration, Mechanics};
+use nalgebra::{UnitQuaternion, Vector3};
+use serde::Serialize;
+
+/// One limb's shape.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LimbShape {
+    /// Limb name.
+    pub name: String,
+    /// Tip (free end) position, m.
+    pub tip_m: [f64; 3],
+    /// Mean bend curvature: turning angle of the tangent from root to tip over the
+    /// limb's arc length, 1/m.
+    pub bend_curvature_per_m: f64,
+}
+
+/// The observable state at one instant.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Observation {
+    /// Sim time, s.
+    pub time_s: f64,
+    /// Mass-weighted centroid, m.
+    pub centroid_m: [f64; 3],
+    /// Base orientation (hub, or the middle segment of a strip) as [x, y, z, w].
+    pub orientation_xyzw: [f64; 4],
+    /// Heading: yaw of the base x axis about world z, rad.
+    pub heading_rad: f64,
+    /// Distance between the walking-leg tips (walker) or the strip's ends, m.
+    pub leg_span_m: f64,
+    /// Distance between the side-arm tips (walker only), m.
+    pub arm_span_m: Option<f64>,
+    /// Limb shapes.
+    pub limbs: Vec<LimbShape>,
+    /// Applied field, T.
+    pub field_t: [f64; 3],
+    /// Mean SP fraction over all photoactive segments.
+    pub mean_sp_fraction: f64,
+}
+
+/// Measure `config` of `body`.
+pub fn observe(
+    body: &Body,
+    mech: &Mechanics,
+    config: &Configuration,
+    time_s: f64,
+    field_t: Vector3<f64>,
+    mean_sp_fraction: f64,
+) -> Observation {
+    let total_mass = body.mass_kg();
+    let centroid = body
+        .segments
+        .iter()
+        .zip(&config.position_m)
+        .fold(Vector3::zeros(), |acc, (s, x)| acc + s.mass_kg * x)
+        / total_mass;
+    let base = match body.limbs.as_slice() {
+        [strip] => strip.segments[strip.segments.len() / 2],
+        _ => 0,
+    };
+    let q: UnitQuaternion<f64> = config.orientation[base];
+    let x_axis = q * Vector3::x();
+    let limbs: Vec<LimbShape> = body
+        .limbs
+        .iter()
+        .map(|limb| {
+            let first = limb.segments[0];
+            let last = *limb.segments.last().expect("limbs are non-empty");
+            let tip = config.position_m[last]
+                + config.orientation[last] * Vector3::new(0.5 * mech.length_m[last], 0.0, 0.0);
+            let root_tangent = config.orientation[first] * Vector3::x();
+            let tip_tangent = config.orientation[last] * Vector3::x();
+            let turning = root_tangent.angle(&tip_tangent);
+            let arc: f64 = limb.segments.iter().map(|&i| mech.length_m[i]).sum();
+            // The root and tip tangents sit at segment centres: the turning spans the
+            // arc less one half-segment at each end.
+            let span = arc - 0.5 * (mech.length_m[first] + mech.length_m[last]);
+            LimbShape {
+                name: limb.name.clone(),
+                tip_m: tip.into(),
+                bend_curvature_per_m: if span > 0.0 { turning / span } else { 0.0 },
+            }
+        })
+        .collect();
+    let tip = |name: &str| {
+        limbs
+            .iter()
+            .find(|l| l.name == name)
+            .map(|l| Vector3::from(l.tip_m))
+    };
+    let (leg_span_m, arm_span_m) = match (tip("leg_front"), tip("leg_back")) {
+        (Some(a), Some(b)) => (
+            (a - b).norm(),
+            tip("arm_left")
+                .zip(tip("arm_right"))
+                .map(|(l, r)| (l - r).norm()),
+        ),
+        _ => {
+            let strip = &body.limbs[0];
+            let first = strip.segments[0];
+            let root = config.position_m[first]
+                - config.orientation[first] * Vector3::new(0.5 * mech.length_m[first], 0.0, 0.0);
+            ((Vector3::from(limbs[0].tip_m) - root).norm(), None)
+        }
+    };
+    Observation {
+        time_s,
+        centroid_m: centroid.into(),
+        orientation_xyzw: [q.i, q.j, q.k, q.w],
+        heading_rad: x_axis.y.atan2(x_axis.x),
+        leg_span_m,
+        arm_span_m,
+        limbs,
+        field_t: field_t.into(),
+        mean_sp_fraction,
+    }
+}

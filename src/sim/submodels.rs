@@ -1,0 +1,146 @@
+//! Which sub-models a scene runs, and why (DESIGN §5: model only what a scene needs).
+
+use crate::scene::{Scene, Switch};
+use serde::Serialize;
+use std::fmt;
+
+/// One sub-model's decision.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
+pub struct Decision {
+    /// Sub-model name.
+    pub name: &'static str,
+    /// Whether it runs.
+    pub active: bool,
+    /// Why, in words.
+    pub reason: String,
+}
+
+/// The decisions for a scene.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
+pub struct SubModels {
+    /// Photochemistry columns (eq. 2.1, 2.5).
+    pub photochemistry: Decision,
+    /// Swelling and rest-shape relaxation (eq. 1.27, τ_sw).
+    pub swelling: Decision,
+    /// Magnetic torques (eq. 4.4).
+    pub magnetics: Decision,
+    /// Gravity.
+    pub gravity: Decision,
+}
+
+/// A contradictory choice of sub-models.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Conflict(pub String);
+
+impl fmt::Display for Conflict {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for Conflict {}
+
+fn decide(
+    name: &'static str,
+    switch: Switch,
+    needed: bool,
+    why_needed: String,
+    why_not: &str,
+) -> Decision {
+    match switch {
+        Switch::On => Decision {
+            name,
+            active: true,
+            reason: "forced on by models.".to_string() + name,
+        },
+        Switch::Off => Decision {
+            name,
+            active: false,
+            reason: "forced off by models.".to_string() + name,
+        },
+        Switch::Auto if needed => Decision {
+            name,
+            active: true,
+            reason: why_needed,
+        },
+        Switch::Auto => Decision {
+            name,
+            active: false,
+            reason: why_not.into(),
+        },
+    }
+}
+
+impl SubModels {
+    /// Decide for `scene`.
+    pub fn choose(scene: &Scene) -> Result<Self, Conflict> {
+        let lit = scene
+            .lights
+            .iter()
+            .filter(|l| l.intensity_w_per_m2() > 0.0)
+            .count();
+        let photochemistry = decide(
+            "photochemistry",
+            scene.models.photochemistry,
+            lit > 0,
+            format!("{lit} light source(s) with non-zero intensity"),
+            "no light source with non-zero intensity",
+        );
+        let swelling = decide(
+            "swelling",
+            scene.models.swelling,
+            photochemistry.active,
+            "photochemistry runs, so the rest shape follows it".into(),
+            "no photochemistry: the rest shape stays flat",
+        );
+        if swelling.active && !photochemistry.active {
+            return Err(Conflict(
+                "models.swelling = on needs the photochemistry it follows: set \
+                 models.photochemistry to on or auto with a light source"
+                    .into(),
+            ));
+        }
+        let field_off = matches!(scene.field, crate::scene::FieldSpec::Off);
+        let magnetics = decide(
+            "magnetics",
+            scene.models.magnetics,
+            !field_off,
+            "a magnetic field program is set".into(),
+            "field kind is off",
+        );
+        let g = scene.environment.gravity_m_per_s2;
+        let gravity = decide(
+            "gravity",
+            scene.models.gravity,
+            g.iter().any(|c| *c != 0.0),
+            format!("gravity {:?} m/s²", g),
+            "environment.gravity_m_per_s2 is zero",
+        );
+        Ok(SubModels {
+            photochemistry,
+            swelling,
+            magnetics,
+            gravity,
+        })
+    }
+
+    /// All decisions in a fixed order.
+    pub fn all(&self) -> [&Decision; 4] {
+        [
+            &self.photochemistry,
+            &self.swelling,
+            &self.magnetics,
+            &self.gravity,
+        ]
+    }
+}
+
+impl fmt::Display for SubModels {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        for d in self.all() {
+            let state = if d.active { "on " } else { "off" };
+            writeln!(f, "  {:<15} {state}  {}", d.name, d.reason)?;
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,144 @@
+//! Light-only rest shapes through the whole pipeline (scene → chemistry → swelling →
+//! rod network), and the rest shape of a uniform κ0: a circular arc of radius 1/κ0.
+
+use gelsim::model::body::{Attachment, Body, Sheet};
+use gelsim::model::eigenstrain::RestShapeState;
+use gelsim::model::integrator::{
+    BodyState, Configuration, Dynamics, Loads, Mechanics, NewtonSettings, Stepper,
+};
+use gelsim::model::material::Material;
+use gelsim::scene::Scene;
+use gelsim::sim::Simulation;
+use nalgebra::Vector3;
+
+const STRIP: &str = r#"
+name: arc test
+duration_s: 400
+robot: {kind: strip, length_m: 0.02, width_m: 0.004, thickness_m: 0.0005, segments: 24}
+material: {preset: sp1, swelling_time_s: 2}
+lights:
+  - {name: top, direction: [0, 0, -1], intensity_mw_per_cm2: 96}
+environment: {gravity_m_per_s2: [0, 0, 0]}
+solver: {dt_s: 0.05, chemistry_dt_s: 0.5, newton_tolerance: 1.0e-12}
+"#;
+
+#[test]
+fn lit_strip_settles_to_its_rest_shape_curled_toward_the_light() {
+    let scene = Scene::from_yaml_str(STRIP).unwrap();
+    let mut sim = Simulation::from_scene(&scene).unwrap();
+    sim.run_until(scene.duration_s, |_| {}).unwrap();
+    let rest = sim.rest_shapes();
+    // Curling tilts the outer segments away from the beam, so they get less light
+    // (flux ∝ cos of the tilt) and curl less than the middle.
+    let mid = rest[rest.len() / 2].curvature_per_m;
+    assert!(mid > 50.0, "96 mW/cm² curls the strip, κ0 = {mid}");
+    assert!(rest[0].curvature_per_m < mid);
+    // Every joint has reached its rest rotation: with no field, gravity or contact the
+    // settled strip carries no elastic load.
+    let config = sim.configuration();
+    for (joint, params) in sim.body().joints.iter().zip(&sim.mechanics().joints) {
+        let Attachment::SegmentTip(p) = joint.parent else {
+            unreachable!("a free strip")
+        };
+        let relative = config.orientation[p].inverse() * config.orientation[joint.child];
+        let theta = relative.scaled_axis();
+        let err = (theta - params.rest_rotation).norm() / params.rest_rotation.norm();
+        // Newton tolerance 1e-12 plus the quasi-static lag behind the last, slow
+        // rest-shape changes (dt 0.05 s against τ_sw = 2 s at steady light).
+        assert!(
+            err < 1e-6,
+            "joint {}: {theta:?} vs rest {:?}",
+            joint.child,
+            params.rest_rotation
+        );
+    }
+    // Lit from above, the strip curls toward the light: its ends rise above its middle.
+    let obs = sim.observe();
+    let middle_z = config.position_m[config.position_m.len() / 2].z;
+    assert!(obs.limbs[0].tip_m[2] > middle_z);
+}
+
+#[test]
+fn uniform_rest_curvature_is_a_circular_arc_of_radius_one_over_kappa0() {
+    let material = Material::sp1();
+    let sheet = Sheet {
+        thickness_m: 5e-4,
+        wire_angle_rad: 0.0,
+    };
+    let n = 24;
+    let body = Body::strip(&material, sheet, 0.02, 0.004, n, false);
+    // A strong, contracted rest state: κ0 = 150 1/m over 20 mm is a 172° arc.
+    let kappa = 150.0;
+    let rest = vec![
+        RestShapeState {
+            curvature_per_m: kappa,
+            axial_strain: -0.03,
+            ..RestShapeState::flat()
+        };
+        n
+    ];
+    let mech = Mechanics::new(&body, &rest);
+    let placement = body.strip_placement();
+    let mut state = BodyState::at_rest(Configuration {
+        position_m: placement.position_m,
+        orientation: placement.orientation,
+    });
+    let mut stepper = Stepper::new(&body);
+    let loads = Loads {
+        field_t: Vector3::zeros(),
+        gravity_m_per_s2: Vector3::zeros(),
+        drag: &[],
+    };
+    let newton = NewtonSettings {
+        tolerance: 1e-13,
+        max_iterations: 200,
+    };
+    // Long backward-Euler steps: the mass term only pins the free rigid-body modes.
+    for _ in 0..5 {
+        let stats = stepper.step(
+            &body,
+            &mech,
+            0.0,
+            &mut state,
+            &loads,
+            10.0,
+            Dynamics::Inertial,
+            &newton,
+        );
+        assert!(stats.converged);
+    }
+    let end = |i: usize, sign: f64| {
+        state.config.position_m[i]
+            + state.config.orientation[i] * Vector3::new(sign * 0.5 * mech.length_m[i], 0.0, 0.0)
+    };
+    let mut points: Vec<Vector3<f64>> = (0..n).map(|i| end(i, -1.0)).collect();
+    points.push(end(n - 1, 1.0));
+    let (a, b, c) = (points[0], points[n / 2], points[n]);
+    let centre = circumcentre_xz(a, b, c);
+    for p in &points {
+        let r = ((p.x - centre.0).powi(2) + (p.z - centre.1).powi(2)).sqrt();
+        // The discrete rest bend Σ asin(κ0 ℓ/2) puts the segment ends exactly on the
+        // circle; what remains is the Newton tolerance 1e-13 and rounding.
+        assert!(
+            (r * kappa - 1.0).abs() < 1e-6,
+            "point at radius {r}, 1/κ0 = {}",
+            1.0 / kappa
+        );
+        assert!(p.y.abs() < 1e-12);
+    }
+    // The contracted length: ℓ = ds·e^{ε̄0}.
+    assert!((mech.length_m[0] - 0.02 / n as f64 * (-0.03f64).exp()).abs() < 1e-15);
+}
+
+fn circumcentre_xz(a: Vector3<f64>, b: Vector3<f64>, c: Vector3<f64>) -> (f64, f64) {
+    let d = 2.0 * (a.x * (b.z - c.z) + b.x * (c.z - a.z) + c.x * (a.z - b.z));
+    let (a2, b2, c2) = (
+        a.x * a.x + a.z * a.z,
+        b.x * b.x + b.z * b.z,
+        c.x * c.x + c.z * c.z,
+    );
+    (
+        (a2 * (b.z - c.z) + b2 * (c.z - a.z) + c2 * (a.z - b.z)) / d,
+        (a2 * (c.x - b.x) + b2 * (a.x - c.x) + c2 * (b.x - a.x)) / d,
+    )
+}
