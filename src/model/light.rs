@@ -92,7 +92,7 @@ mod tests {
         );
         let up_beam = source(Vector3::z());
         assert_eq!(
-            face_irradiance(&[up_beam.clone()], &Vector3::zeros(), &up, 0.0),
+            face_irradiance(std::slice::from_ref(&up_beam), &Vector3::zeros(), &up, 0.0),
             (0.0, 100.0)
         );
         // 60° incidence on the bottom face: cos = 0.5.

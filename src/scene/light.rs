@@ -68,11 +68,6 @@ impl Light {
             .unwrap_or(0.0)
     }
 
-    /// Whether the light is on at time `t_s`, s (on in [start_s, stop_s)).
-    pub fn is_on_at(&self, t_s: f64) -> bool {
-        t_s >= self.start_s && self.stop_s.is_none_or(|stop| t_s < stop)
-    }
-
     /// Check and normalise: unit direction, intensity in W/m².
     fn check(&mut self, c: &mut Checker) {
         if self.name.trim().is_empty() {
