@@ -11,16 +11,27 @@ fn gelsim() -> Command {
 fn run_writes_a_summary_for_a_shipped_scene() {
     let out = std::env::temp_dir().join(format!("gelsim-cli-summary-{}.json", std::process::id()));
     let result = gelsim()
-        .args(["run", "launch_configs/cantilever_elastica.yaml", "--duration", "0.2", "--out"])
+        .args([
+            "run",
+            "launch_configs/cantilever_elastica.yaml",
+            "--duration",
+            "0.2",
+            "--out",
+        ])
         .arg(&out)
         .output()
         .unwrap();
     let stdout = String::from_utf8_lossy(&result.stdout);
-    assert!(result.status.success(), "{stdout}\n{}", String::from_utf8_lossy(&result.stderr));
+    assert!(
+        result.status.success(),
+        "{stdout}\n{}",
+        String::from_utf8_lossy(&result.stderr)
+    );
     for line in ["leg span", "real-time factor", "bend curvature", "solver"] {
         assert!(stdout.contains(line), "summary lacks {line}: {stdout}");
     }
-    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
     std::fs::remove_file(&out).unwrap();
     // 0.2 s at dt = 1 ms is 200 steps.
     assert_eq!(json["solver"]["steps"], 200);
@@ -29,7 +40,12 @@ fn run_writes_a_summary_for_a_shipped_scene() {
     assert_eq!(json["submodels"]["magnetics"]["active"], true);
     assert_eq!(json["submodels"]["photochemistry"]["active"], false);
     // The field bends the cantilever toward +z within 0.2 s.
-    assert!(json["final_state"]["limbs"][0]["tip_m"][2].as_f64().unwrap() > 0.0);
+    assert!(
+        json["final_state"]["limbs"][0]["tip_m"][2]
+            .as_f64()
+            .unwrap()
+            > 0.0
+    );
 }
 
 #[test]
@@ -41,7 +57,12 @@ fn check_reports_submodels_for_every_shipped_scene() {
         }
         let result = gelsim().arg("check").arg(&path).output().unwrap();
         let stdout = String::from_utf8_lossy(&result.stdout);
-        assert!(result.status.success(), "{}: {}", path.display(), String::from_utf8_lossy(&result.stderr));
+        assert!(
+            result.status.success(),
+            "{}: {}",
+            path.display(),
+            String::from_utf8_lossy(&result.stderr)
+        );
         for name in ["photochemistry", "swelling", "magnetics", "gravity"] {
             assert!(stdout.contains(name), "{}: {stdout}", path.display());
         }
@@ -61,7 +82,10 @@ fn a_bad_scene_stops_before_running_with_the_key_and_range() {
     std::fs::remove_dir_all(&dir).unwrap();
     let stderr = String::from_utf8_lossy(&result.stderr);
     assert_eq!(result.status.code(), Some(2));
-    assert!(stderr.contains("robot.segments") && stderr.contains("2000"), "{stderr}");
+    assert!(
+        stderr.contains("robot.segments") && stderr.contains("2000"),
+        "{stderr}"
+    );
     // Nothing ran: no summary was printed.
     assert!(result.stdout.is_empty());
     assert!(!Path::new("summary.json").exists());
