@@ -398,7 +398,7 @@ impl Stepper {
             return false;
         }
         // Shift scale per DOF kind: the mean diagonal of translations and of rotations.
-        let n = self.tree.len() as f64;
+        let n = self.tree.diag.len() as f64;
         let mut scale = [0.0; 6];
         for block in &self.tree.diag {
             for (k, s) in scale.iter_mut().enumerate() {

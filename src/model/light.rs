@@ -44,11 +44,6 @@ impl LightSource {
         }
         self.intensity_w_per_m2
     }
-
-    /// Whether the source is on at any time from `t_s` on.
-    pub fn lights_after(&self, t_s: f64) -> bool {
-        self.intensity_w_per_m2 > 0.0 && self.stop_s > t_s
-    }
 }
 
 /// Irradiance (W/m²) on the top and bottom faces of a segment whose top-face normal is
@@ -116,6 +111,5 @@ mod tests {
         assert_eq!(s.intensity_at(&Vector3::zeros(), 1.5), 0.0);
         assert_eq!(s.intensity_at(&inside, 0.5), 0.0);
         assert_eq!(s.intensity_at(&inside, 2.0), 0.0);
-        assert!(s.lights_after(1.9) && !s.lights_after(2.0));
     }
 }

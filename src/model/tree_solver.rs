@@ -37,21 +37,6 @@ impl BlockTree {
         }
     }
 
-    /// Number of 6-DOF nodes.
-    pub fn len(&self) -> usize {
-        self.parent.len()
-    }
-
-    /// True when there are no nodes.
-    pub fn is_empty(&self) -> bool {
-        self.parent.is_empty()
-    }
-
-    /// Parent of a node in the forest.
-    pub fn parent(&self, node: usize) -> Option<usize> {
-        self.parent[node]
-    }
-
     /// Set all blocks to zero, keeping the structure.
     pub fn clear(&mut self) {
         self.diag.iter_mut().for_each(|b| *b = Matrix6::zeros());
@@ -69,7 +54,7 @@ impl BlockTree {
 
     /// Solve H x = rhs in place of `rhs`. Leaves `self` unchanged.
     pub fn solve(&self, rhs: &mut [Vector6<f64>]) -> Result<(), NotPositiveDefinite> {
-        let n = self.len();
+        let n = self.diag.len();
         let mut pivot = self.diag.clone();
         let mut factors: Vec<Option<Cholesky<f64, nalgebra::U6>>> = vec![None; n];
         // Forward elimination, leaves first.

@@ -100,13 +100,13 @@ impl SubModels {
                     .into(),
             ));
         }
-        let field_off = matches!(scene.field, crate::scene::FieldSpec::Off);
+        let field_off = super::build::field_program(&scene.field).is_off();
         let magnetics = decide(
             "magnetics",
             scene.models.magnetics,
             !field_off,
-            "a magnetic field program is set".into(),
-            "field kind is off",
+            "a non-zero magnetic field program is set".into(),
+            "the field is off or identically zero",
         );
         let g = scene.environment.gravity_m_per_s2;
         let gravity = decide(
