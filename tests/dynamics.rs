@@ -30,6 +30,7 @@ fn cantilever_first_mode_matches_euler_bernoulli() {
         field_t: Vector3::zeros(),
         gravity_m_per_s2: Vector3::zeros(),
         drag: &[],
+        contact: None,
     };
     let mut crossings = Vec::new();
     let mut previous = c.tip_over_length().z;
@@ -104,6 +105,7 @@ fn rigid_magnet_slip_rate(omega_over_critical: f64) -> (f64, f64, f64) {
             field_t: b,
             gravity_m_per_s2: Vector3::zeros(),
             drag: &drag,
+            contact: None,
         };
         stepper.step(
             &body,

@@ -2,6 +2,7 @@
 
 mod progress;
 mod run;
+mod trace;
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -27,6 +28,12 @@ enum Command {
         /// Also write the summary as JSON here.
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Write the observation time series as CSV here.
+        #[arg(long)]
+        trace: Option<PathBuf>,
+        /// Sim time between trace rows, s.
+        #[arg(long, default_value_t = 0.1)]
+        trace_interval: f64,
     },
     /// Validate a scene and print which sub-models will run and why.
     Check {
@@ -43,7 +50,14 @@ pub fn main() -> ExitCode {
             scene,
             duration,
             out,
-        } => run::run(&scene, duration, out.as_deref()),
+            trace,
+            trace_interval,
+        } => run::run(
+            &scene,
+            duration,
+            out.as_deref(),
+            trace.as_deref().map(|p| (p, trace_interval)),
+        ),
         Command::Check { scene } => run::check(&scene),
     };
     match result {

@@ -1,6 +1,7 @@
 //! `gelsim run` and `gelsim check`.
 
 use super::progress::Progress;
+use super::trace::Trace;
 use crate::scene::Scene;
 use crate::sim::observation::Observation;
 use crate::sim::submodels::SubModels;
@@ -51,8 +52,13 @@ pub fn check(path: &Path) -> Result<(), Box<dyn Error>> {
     Ok(())
 }
 
-/// Run headless and print the summary.
-pub fn run(path: &Path, duration: Option<f64>, out: Option<&Path>) -> Result<(), Box<dyn Error>> {
+/// Run headless and print the summary; `trace` = (CSV path, interval in s).
+pub fn run(
+    path: &Path,
+    duration: Option<f64>,
+    out: Option<&Path>,
+    trace: Option<(&Path, f64)>,
+) -> Result<(), Box<dyn Error>> {
     let (scene, mut sim) = load(path)?;
     let duration_s = duration.unwrap_or(scene.duration_s);
     if !(duration_s.is_finite() && duration_s > 0.0) {
@@ -65,10 +71,32 @@ pub fn run(path: &Path, duration: Option<f64>, out: Option<&Path>) -> Result<(),
         scene.name
     );
     eprint!("{}", sim.submodels());
+    let mut trace = trace
+        .map(|(p, interval)| Trace::create(p, interval))
+        .transpose()?;
     let mut progress = Progress::new(duration_s);
     let started = Instant::now();
-    let result = sim.run_until(duration_s, |t| progress.update(t));
+    let mut trace_error = None;
+    let mut record = |sim: &Simulation| {
+        if let Some(t) = &mut trace
+            && t.due(sim.time_s())
+            && let Err(e) = t.write(&sim.observe())
+        {
+            trace_error.get_or_insert(e);
+        }
+    };
+    record(&sim);
+    let result = sim.run_until(duration_s, |sim| {
+        progress.update(sim.time_s());
+        record(sim);
+    });
     progress.finish();
+    if let Some(e) = trace_error {
+        return Err(format!("trace: {e}").into());
+    }
+    if let Some(t) = trace {
+        t.finish()?;
+    }
     result?;
     let wall = started.elapsed().as_secs_f64();
     let summary = Summary {

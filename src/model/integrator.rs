@@ -10,6 +10,7 @@
 //! and every step is globalised by an Armijo line search on Φ.
 
 use super::body::{Attachment, Body, JointParams};
+use super::contact::{ContactLaw, ContactPoint};
 use super::eigenstrain::RestShapeState;
 use super::elastic::{ChildFrame, JointSpring, ParentFrame, evaluate_joint, joint_strain};
 use super::so3::{exp, left_jacobian_inverse, log, rotated_vector_hessian};
@@ -66,6 +67,17 @@ pub struct Loads<'a> {
     pub gravity_m_per_s2: Vector3<f64>,
     /// Per-piece drag, or empty for none.
     pub drag: &'a [SegmentDrag],
+    /// Contacts detected at the step start, or `None` without contact.
+    pub contact: Option<ContactLoads<'a>>,
+}
+
+/// Contact points frozen over a step and the law that resolves them.
+#[derive(Debug, Clone, Copy)]
+pub struct ContactLoads<'a> {
+    /// Points from the collision detection at the step start.
+    pub points: &'a [ContactPoint],
+    /// Penalty and friction constants.
+    pub law: ContactLaw,
 }
 
 /// Whether a step includes inertia.
@@ -384,6 +396,28 @@ impl Stepper {
                     self.grad[pb] += eval.grad_parent;
                     self.tree.diag[pb] += eval.h_pp;
                     self.tree.coupling[joint.child] += eval.h_cp;
+                }
+            }
+        }
+        if let Some(contact) = &loads.contact {
+            for point in contact.points {
+                let term = point.evaluate(
+                    &contact.law,
+                    &config.position_m,
+                    &config.orientation,
+                    &frame.start.position_m,
+                    &frame.start.orientation,
+                    dt_s,
+                    derivatives,
+                );
+                merit += term.energy_j;
+                if derivatives {
+                    self.grad[point.piece] += term.grad_a;
+                    self.tree.diag[point.piece] += term.hess_a;
+                    if let Some(b) = point.partner_piece() {
+                        self.grad[b] += term.grad_b;
+                        self.tree.diag[b] += term.hess_b;
+                    }
                 }
             }
         }

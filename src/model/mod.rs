@@ -4,7 +4,9 @@
 //! light → photochemistry → swelling → eigenstrain → elastic + magnetic → integrator.
 pub mod anisotropy;
 pub mod body;
+pub mod collision;
 pub mod constants;
+pub mod contact;
 pub mod eigenstrain;
 pub mod elastic;
 pub mod field;

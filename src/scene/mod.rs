@@ -13,6 +13,7 @@ mod light;
 mod material;
 mod robot;
 mod solver;
+mod surroundings;
 mod tagged;
 mod validate;
 
@@ -26,6 +27,7 @@ pub use light::{Light, Spot, W_PER_M2_PER_MW_PER_CM2};
 pub use material::MaterialSpec;
 pub use robot::{Clamp, Robot, Strip, Walker};
 pub use solver::Solver;
+pub use surroundings::{BoxObstacle, Floor};
 
 use crate::model::constants::STANDARD_GRAVITY_M_PER_S2;
 use crate::model::material::Material;
@@ -74,13 +76,28 @@ pub struct Scene {
 pub struct Environment {
     /// Gravitational acceleration, m/s², |g| <= 100; default (0, 0, −9.80665).
     pub gravity_m_per_s2: [f64; 3],
+    /// A floor under the robot; default none.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub floor: Option<Floor>,
+    /// Box obstacles; default none.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub obstacles: Vec<BoxObstacle>,
 }
 
 impl Default for Environment {
     fn default() -> Self {
         Environment {
             gravity_m_per_s2: [0.0, 0.0, -STANDARD_GRAVITY_M_PER_S2],
+            floor: None,
+            obstacles: Vec::new(),
         }
+    }
+}
+
+impl Environment {
+    /// Whether anything solid surrounds the robot (a floor or an obstacle).
+    pub fn has_solids(&self) -> bool {
+        self.floor.is_some() || !self.obstacles.is_empty()
     }
 }
 
@@ -96,6 +113,10 @@ pub struct Models {
     pub magnetics: Switch,
     /// Weight of the body.
     pub gravity: Switch,
+    /// Contact with the floor and obstacles.
+    pub contact: Switch,
+    /// Contact between non-neighbouring pieces of the body (curling).
+    pub self_contact: Switch,
 }
 
 /// Whether a sub-model runs.
@@ -167,6 +188,12 @@ impl Scene {
         c.within("environment", |c| {
             let g = &self.environment.gravity_m_per_s2;
             c.magnitude("gravity_m_per_s2", g, MAX_GRAVITY_M_PER_S2, "m/s²");
+            if let Some(floor) = &self.environment.floor {
+                c.within("floor", |c| floor.check(c));
+            }
+            for (i, obstacle) in self.environment.obstacles.iter().enumerate() {
+                c.within(format!("obstacles[{i}]"), |c| obstacle.check(c));
+            }
         });
         let thickness_m = thickness_ok.then(|| self.robot.thickness_m());
         c.within("solver", |c| self.solver.check(c, thickness_m));

@@ -121,6 +121,14 @@ impl Robot {
         }
     }
 
+    /// Overall length of the body, m: the scale of its contact tolerances.
+    pub fn scale_m(&self) -> f64 {
+        match self {
+            Robot::Strip(s) => s.length_m,
+            Robot::Walker(w) => w.hub_length_m + 2.0 * w.leg_length_m,
+        }
+    }
+
     /// Check every value; returns whether the thickness is valid (other checks use it).
     pub(crate) fn check(&self, c: &mut Checker) -> bool {
         match self {

@@ -9,6 +9,10 @@ const DT_S: Range = Range::new(Bound::Open(1e-7), Bound::Closed(1.0), "s");
 /// Smallest and largest chemistry step, s.
 const CHEMISTRY_DT_MIN_S: f64 = 1e-6;
 const CHEMISTRY_DT_MAX_S: f64 = 100.0;
+/// Contact penalty stiffness per point, N/m.
+const CONTACT_STIFFNESS_N_PER_M: Range = Range::open_closed(0.0, 1e9, "N/m");
+/// Friction slip (creep) speed, m/s.
+const SLIP_SPEED_M_PER_S: Range = Range::open_closed(0.0, 1.0, "m/s");
 /// Newton residual tolerance, dimensionless.
 const NEWTON_TOLERANCE: Range = Range::open_closed(0.0, 1e-2, "");
 
@@ -29,6 +33,12 @@ pub struct Solver {
     pub newton_tolerance: f64,
     /// Newton iteration limit, 1..=1000; default 50.
     pub max_newton_iterations: u32,
+    /// Contact penalty stiffness per contact point, N/m, (0, 1e9]; default 100
+    /// (a 50 mg robot resting on four points sinks 1.2 µm).
+    pub contact_stiffness_n_per_m: f64,
+    /// Friction regularisation: a sticking point creeps at most at this speed, m/s,
+    /// (0, 1]; default 1e-5 (1 % of a 1 mm/s gait).
+    pub slip_speed_m_per_s: f64,
 }
 
 impl Default for Solver {
@@ -40,6 +50,8 @@ impl Default for Solver {
             first_layer_m: 1e-6,
             newton_tolerance: 1e-9,
             max_newton_iterations: 50,
+            contact_stiffness_n_per_m: 100.0,
+            slip_speed_m_per_s: 1e-5,
         }
     }
 }
@@ -62,5 +74,15 @@ impl Solver {
         c.range("first_layer_m", self.first_layer_m, first_layer);
         c.range("newton_tolerance", self.newton_tolerance, NEWTON_TOLERANCE);
         c.count("max_newton_iterations", self.max_newton_iterations, 1, 1000);
+        c.range(
+            "contact_stiffness_n_per_m",
+            self.contact_stiffness_n_per_m,
+            CONTACT_STIFFNESS_N_PER_M,
+        );
+        c.range(
+            "slip_speed_m_per_s",
+            self.slip_speed_m_per_s,
+            SLIP_SPEED_M_PER_S,
+        );
     }
 }

@@ -1,14 +1,20 @@
 //! Scene → runnable parts: body and placement, light sources, field program.
 
 use crate::model::body::{Attachment, Body, Placement, Sheet, WalkerGeometry};
+use crate::model::collision::Obstacle;
 use crate::model::field::FieldProgram;
 use crate::model::light::{LightSource, Spot};
 use crate::model::material::Material;
-use crate::scene::{Clamp, FieldSpec, Light, Robot};
+use crate::scene::{Clamp, Environment, FieldSpec, Floor, Light, Robot};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 
-/// Body and its initial flat placement in the world.
-pub fn body_and_placement(robot: &Robot, material: &Material) -> (Body, Placement) {
+/// Body and its initial flat placement in the world. On a floor the placement is in the
+/// floor's frame, with the underside of the sheet `position_m[2]` above the surface.
+pub fn body_and_placement(
+    robot: &Robot,
+    material: &Material,
+    floor: Option<&Floor>,
+) -> (Body, Placement) {
     let (mut body, mut placement, pose) = match robot {
         Robot::Strip(s) => {
             let sheet = Sheet {
@@ -52,6 +58,13 @@ pub fn body_and_placement(robot: &Robot, material: &Material) -> (Body, Placemen
             (body, placement, pose(w.position_m, w.heading_deg))
         }
     };
+    let pose = match floor {
+        Some(f) => {
+            let lift = Translation3::new(0.0, 0.0, 0.5 * robot.thickness_m());
+            floor_frame(f) * lift * pose
+        }
+        None => pose,
+    };
     for (x, q) in placement
         .position_m
         .iter_mut()
@@ -74,6 +87,35 @@ fn pose(position_m: [f64; 3], heading_deg: f64) -> Isometry3<f64> {
         Translation3::from(Vector3::from(position_m)),
         UnitQuaternion::from_axis_angle(&Vector3::z_axis(), heading_deg.to_radians()),
     )
+}
+
+/// The floor's frame: origin on the surface at x = y = 0, z along its normal.
+fn floor_frame(floor: &Floor) -> Isometry3<f64> {
+    Isometry3::from_parts(
+        Translation3::new(0.0, 0.0, floor.height_m),
+        // Rotating by −incline about y tilts the normal to (−sin a, 0, cos a): the
+        // surface rises along +x.
+        UnitQuaternion::from_axis_angle(&Vector3::y_axis(), -floor.incline_deg.to_radians()),
+    )
+}
+
+/// Static obstacles of the environment: the floor plane, then every box.
+pub fn obstacles(env: &Environment) -> Vec<Obstacle> {
+    let floor = env.floor.iter().map(|f| {
+        let frame = floor_frame(f);
+        Obstacle::Plane {
+            point_m: frame.translation.vector,
+            normal: frame.rotation * Vector3::z(),
+            friction: f.friction,
+        }
+    });
+    let boxes = env.obstacles.iter().map(|b| Obstacle::Box {
+        center_m: Vector3::from(b.center_m),
+        half_extents_m: 0.5 * Vector3::from(b.size_m),
+        orientation: UnitQuaternion::from_axis_angle(&Vector3::z_axis(), b.yaw_deg.to_radians()),
+        friction: b.friction,
+    });
+    floor.chain(boxes).collect()
 }
 
 /// Runtime light source of a scene light.

@@ -7,10 +7,13 @@ pub mod observation;
 pub mod submodels;
 
 use crate::model::body::Body;
+use crate::model::collision::{CollisionSettings, CollisionWorld};
+use crate::model::contact::{ContactLaw, ContactPoint};
 use crate::model::eigenstrain::RestShapeState;
 use crate::model::field::FieldProgram;
 use crate::model::integrator::{
-    BodyState, Configuration, Dynamics, Loads, Mechanics, NewtonSettings, StepStats, Stepper,
+    BodyState, Configuration, ContactLoads, Dynamics, Loads, Mechanics, NewtonSettings, StepStats,
+    Stepper,
 };
 use crate::model::layers::LayerGrid;
 use crate::model::light::LightSource;
@@ -82,6 +85,9 @@ pub struct Simulation {
     lights: Vec<LightSource>,
     field: FieldProgram,
     gravity_m_per_s2: Vector3<f64>,
+    collision: Option<CollisionWorld>,
+    contacts: Vec<ContactPoint>,
+    contact_law: ContactLaw,
     dt_s: f64,
     newton: NewtonSettings,
     submodels: SubModels,
@@ -94,7 +100,8 @@ impl Simulation {
     pub fn from_scene(scene: &Scene) -> Result<Self, SimError> {
         let submodels = SubModels::choose(scene)?;
         let material = scene.material();
-        let (body, placement) = build::body_and_placement(&scene.robot, &material);
+        let (body, placement) =
+            build::body_and_placement(&scene.robot, &material, scene.environment.floor.as_ref());
         let n = body.segments.len();
         let flat_rest = vec![RestShapeState::flat(); n];
         let chemistry = submodels.photochemistry.active.then(|| {
@@ -119,11 +126,30 @@ impl Simulation {
         } else {
             Vector3::zeros()
         };
+        let config = Configuration {
+            position_m: placement.position_m,
+            orientation: placement.orientation,
+        };
+        let collision = submodels.detects_collisions().then(|| {
+            let obstacles = if submodels.contact.active {
+                build::obstacles(&scene.environment)
+            } else {
+                Vec::new()
+            };
+            let settings = CollisionSettings {
+                length_unit_m: scene.robot.scale_m(),
+                self_contact: submodels.self_contact.active,
+            };
+            CollisionWorld::new(&body, &config, &mech.length_m, &obstacles, &settings)
+        });
         Ok(Simulation {
-            state: BodyState::at_rest(Configuration {
-                position_m: placement.position_m,
-                orientation: placement.orientation,
-            }),
+            state: BodyState::at_rest(config),
+            collision,
+            contacts: Vec::new(),
+            contact_law: ContactLaw {
+                stiffness_n_per_m: scene.solver.contact_stiffness_n_per_m,
+                slip_speed_m_per_s: scene.solver.slip_speed_m_per_s,
+            },
             mech,
             stepper,
             material,
@@ -155,11 +181,24 @@ impl Simulation {
         {
             self.mech = Mechanics::new(&self.body, chem.rest());
         }
+        if let Some(world) = &mut self.collision {
+            world.detect(
+                &self.body,
+                &self.state.config,
+                &self.mech.length_m,
+                &self.contact_law,
+                &mut self.contacts,
+            );
+        }
         let t_end = self.time_s + self.dt_s;
         let loads = Loads {
             field_t: self.field.at(t_end),
             gravity_m_per_s2: self.gravity_m_per_s2,
             drag: &[],
+            contact: self.collision.is_some().then_some(ContactLoads {
+                points: &self.contacts,
+                law: self.contact_law,
+            }),
         };
         let stats = self.stepper.step(
             &self.body,
@@ -177,15 +216,15 @@ impl Simulation {
         Ok(stats)
     }
 
-    /// Run until sim time reaches `until_s`, calling `progress(time_s)` every step.
+    /// Run until sim time reaches `until_s`, calling `after_step` after every step.
     pub fn run_until(
         &mut self,
         until_s: f64,
-        mut progress: impl FnMut(f64),
+        mut after_step: impl FnMut(&Simulation),
     ) -> Result<(), SimError> {
         while self.time_s + 0.5 * self.dt_s < until_s {
             self.step()?;
-            progress(self.time_s);
+            after_step(self);
         }
         Ok(())
     }
@@ -266,6 +305,11 @@ impl Simulation {
         self.chemistry
             .as_ref()
             .map_or(&self.flat_rest, |c| c.rest())
+    }
+
+    /// Contact points found at the start of the last step.
+    pub fn contacts(&self) -> &[ContactPoint] {
+        &self.contacts
     }
 
     /// Current mechanics (lengths, joint parameters).

@@ -26,6 +26,10 @@ pub struct SubModels {
     pub magnetics: Decision,
     /// Gravity.
     pub gravity: Decision,
+    /// Contact with the floor and obstacles (rapier detection, implicit response).
+    pub contact: Decision,
+    /// Contact between non-neighbouring pieces of the body.
+    pub self_contact: Decision,
 }
 
 /// A contradictory choice of sub-models.
@@ -116,21 +120,53 @@ impl SubModels {
             format!("gravity {:?} m/s²", g),
             "environment.gravity_m_per_s2 is zero",
         );
+        let env = &scene.environment;
+        let contact = decide(
+            "contact",
+            scene.models.contact,
+            env.has_solids(),
+            format!(
+                "{} and {} obstacle(s)",
+                if env.floor.is_some() {
+                    "a floor"
+                } else {
+                    "no floor"
+                },
+                env.obstacles.len()
+            ),
+            "no floor or obstacle in environment",
+        );
+        let self_contact = decide(
+            "self_contact",
+            scene.models.self_contact,
+            photochemistry.active,
+            "light can curl the body onto itself".into(),
+            "no light: the body cannot curl onto itself",
+        );
         Ok(SubModels {
             photochemistry,
             swelling,
             magnetics,
             gravity,
+            contact,
+            self_contact,
         })
     }
 
+    /// Whether any collision detection runs.
+    pub fn detects_collisions(&self) -> bool {
+        self.contact.active || self.self_contact.active
+    }
+
     /// All decisions in a fixed order.
-    pub fn all(&self) -> [&Decision; 4] {
+    pub fn all(&self) -> [&Decision; 6] {
         [
             &self.photochemistry,
             &self.swelling,
             &self.magnetics,
             &self.gravity,
+            &self.contact,
+            &self.self_contact,
         ]
     }
 }

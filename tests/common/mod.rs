@@ -96,6 +96,7 @@ impl Cantilever {
             field_t,
             gravity_m_per_s2: Vector3::zeros(),
             drag: &[],
+            contact: None,
         };
         let settings = NewtonSettings {
             tolerance: 1e-12,

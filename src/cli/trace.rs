@@ -1,0 +1,68 @@
+//! `--trace FILE.csv`: the observation time series as CSV, one row per interval.
+
+use crate::sim::observation::Observation;
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::Path;
+
+const HEADER: &str = "time_s,centroid_x_m,centroid_y_m,centroid_z_m,heading_rad,\
+                      leg_span_m,arm_span_m,field_x_t,field_y_t,field_z_t,mean_sp_fraction";
+
+/// A CSV writer that keeps one row per `interval_s` of sim time.
+pub struct Trace {
+    out: BufWriter<File>,
+    interval_s: f64,
+    next_s: f64,
+}
+
+impl Trace {
+    /// Create `path` and write the header.
+    pub fn create(path: &Path, interval_s: f64) -> Result<Self, String> {
+        if !(interval_s.is_finite() && interval_s > 0.0) {
+            return Err(format!(
+                "--trace-interval = {interval_s}: must be a positive number of seconds"
+            ));
+        }
+        let file =
+            File::create(path).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        let mut out = BufWriter::new(file);
+        writeln!(out, "{HEADER}").map_err(|e| e.to_string())?;
+        Ok(Trace {
+            out,
+            interval_s,
+            next_s: 0.0,
+        })
+    }
+
+    /// Whether a row is due at sim time `t_s`.
+    pub fn due(&self, t_s: f64) -> bool {
+        t_s + 1e-9 >= self.next_s
+    }
+
+    /// Write one row and schedule the next.
+    pub fn write(&mut self, o: &Observation) -> std::io::Result<()> {
+        self.next_s += self.interval_s;
+        let c = o.centroid_m;
+        let b = o.field_t;
+        writeln!(
+            self.out,
+            "{},{},{},{},{},{},{},{},{},{},{}",
+            o.time_s,
+            c[0],
+            c[1],
+            c[2],
+            o.heading_rad,
+            o.leg_span_m,
+            o.arm_span_m.map_or(String::new(), |a| a.to_string()),
+            b[0],
+            b[1],
+            b[2],
+            o.mean_sp_fraction
+        )
+    }
+
+    /// Flush to disk.
+    pub fn finish(mut self) -> std::io::Result<()> {
+        self.out.flush()
+    }
+}

@@ -1,0 +1,362 @@
+//! Contact detection with rapier: one cuboid collider per body piece, static floors,
+//! inclines and boxes; rapier's broad and narrow phases give the contact points that the
+//! implicit step then resolves ([`super::contact`]).
+//!
+//! rapier only detects here: the pieces are parentless colliders moved to the gel
+//! solver's poses each step, so there are no rapier rigid bodies and nothing can fall
+//! asleep at mm/s. Tolerances follow `length_unit` (DESIGN.md §4.7): at the default of 1
+//! rapier would predict contacts 20 mm ahead, forty sheet thicknesses.
+
+use super::body::Body;
+use super::contact::{ContactLaw, ContactPoint, Partner};
+use super::integrator::Configuration;
+use nalgebra::{UnitQuaternion, Vector3};
+use rapier3d_f64::glamx::{DQuat, DVec3};
+use rapier3d_f64::prelude::{
+    ActiveCollisionTypes, ActiveHooks, BroadPhaseBvh, ColliderBuilder, ColliderHandle, ColliderSet,
+    CollisionPipeline, Group, IntegrationParameters, InteractionGroups, InteractionTestMode,
+    IslandManager, NarrowPhase, PairContacts, PairFilterContext, PhysicsHooks, Pose, RigidBodySet,
+    SharedShape, SolverFlags,
+};
+use std::collections::BTreeSet;
+
+/// A static obstacle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Obstacle {
+    /// An infinite plane (floor or incline) with the solid below it.
+    Plane {
+        /// A point on the surface, m.
+        point_m: Vector3<f64>,
+        /// Outward unit normal.
+        normal: Vector3<f64>,
+        /// Coulomb friction coefficient against the gel.
+        friction: f64,
+    },
+    /// A box.
+    Box {
+        /// Centre, m.
+        center_m: Vector3<f64>,
+        /// Half extents along the box axes, m.
+        half_extents_m: Vector3<f64>,
+        /// Box axes in the world.
+        orientation: UnitQuaternion<f64>,
+        /// Coulomb friction coefficient against the gel.
+        friction: f64,
+    },
+}
+
+impl Obstacle {
+    fn friction(&self) -> f64 {
+        match self {
+            Obstacle::Plane { friction, .. } | Obstacle::Box { friction, .. } => *friction,
+        }
+    }
+}
+
+/// How contacts are detected.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CollisionSettings {
+    /// rapier's length unit: the robot's scale, m (≈ 0.01 for a cm-sized walker).
+    pub length_unit_m: f64,
+    /// Whether non-neighbouring pieces of the body collide with each other (curling).
+    pub self_contact: bool,
+}
+
+/// Friction between two pieces of gel: an estimate (wet hydrogel on itself; not in the
+/// thesis), used only for self-contact.
+pub const GEL_ON_GEL_FRICTION: f64 = 1.0;
+
+/// Pieces within this many joints of each other never collide: they overlap by
+/// construction at their shared joint (and the next one for sharply curved limbs).
+const NEIGHBOUR_EXCLUSION_JOINTS: usize = 2;
+
+const PIECES: Group = Group::GROUP_1;
+const OBSTACLES: Group = Group::GROUP_2;
+/// user_data tag of obstacle colliders (pieces carry their index).
+const OBSTACLE_TAG: u128 = 1 << 64;
+
+/// Rejects contacts between jointed neighbours.
+#[derive(Debug, Clone)]
+struct NeighbourFilter {
+    excluded: BTreeSet<(u128, u128)>,
+}
+
+impl PhysicsHooks for NeighbourFilter {
+    fn filter_contact_pair(&self, context: &PairFilterContext) -> Option<SolverFlags> {
+        let a = context.colliders[context.collider1].user_data;
+        let b = context.colliders[context.collider2].user_data;
+        let key = (a.min(b), a.max(b));
+        (!self.excluded.contains(&key)).then(SolverFlags::default)
+    }
+}
+
+/// rapier's detection state for one body and its surroundings.
+#[derive(Clone)]
+pub struct CollisionWorld {
+    colliders: ColliderSet,
+    bodies: RigidBodySet,
+    islands: IslandManager,
+    broad_phase: BroadPhaseBvh,
+    narrow_phase: NarrowPhase,
+    pieces: Vec<ColliderHandle>,
+    piece_lengths_m: Vec<f64>,
+    obstacles: Vec<Obstacle>,
+    filter: NeighbourFilter,
+    prediction_m: f64,
+}
+
+impl std::fmt::Debug for CollisionWorld {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("CollisionWorld")
+            .field("pieces", &self.pieces.len())
+            .field("obstacles", &self.obstacles)
+            .field("prediction_m", &self.prediction_m)
+            .finish()
+    }
+}
+
+fn to_glam(v: &Vector3<f64>) -> DVec3 {
+    DVec3::new(v.x, v.y, v.z)
+}
+
+fn from_glam(v: DVec3) -> Vector3<f64> {
+    Vector3::new(v.x, v.y, v.z)
+}
+
+fn pose(position_m: &Vector3<f64>, q: &UnitQuaternion<f64>) -> Pose {
+    let c = q.quaternion().coords;
+    Pose::from_parts(to_glam(position_m), DQuat::from_xyzw(c.x, c.y, c.z, c.w))
+}
+
+fn piece_shape(length_m: f64, width_m: f64, thickness_m: f64) -> SharedShape {
+    SharedShape::cuboid(0.5 * length_m, 0.5 * width_m, 0.5 * thickness_m)
+}
+
+impl CollisionWorld {
+    /// Colliders for every piece of `body` (at `config`, lengths `lengths_m`) and every
+    /// obstacle.
+    pub fn new(
+        body: &Body,
+        config: &Configuration,
+        lengths_m: &[f64],
+        obstacles: &[Obstacle],
+        settings: &CollisionSettings,
+    ) -> Self {
+        let mut colliders = ColliderSet::new();
+        let piece_filter = if settings.self_contact {
+            PIECES | OBSTACLES
+        } else {
+            OBSTACLES
+        };
+        let pieces = body
+            .segments
+            .iter()
+            .enumerate()
+            .map(|(i, s)| {
+                let collider =
+                    ColliderBuilder::new(piece_shape(lengths_m[i], s.width_m, s.thickness_m))
+                        .position(pose(&config.position_m[i], &config.orientation[i]))
+                        .user_data(i as u128)
+                        .collision_groups(InteractionGroups::new(
+                            PIECES,
+                            piece_filter,
+                            InteractionTestMode::And,
+                        ))
+                        .active_collision_types(ActiveCollisionTypes::all())
+                        .active_hooks(ActiveHooks::FILTER_CONTACT_PAIRS);
+                colliders.insert(collider)
+            })
+            .collect();
+        for (k, obstacle) in obstacles.iter().enumerate() {
+            let builder = match obstacle {
+                Obstacle::Plane {
+                    point_m, normal, ..
+                } => ColliderBuilder::new(SharedShape::halfspace(to_glam(normal)))
+                    .position(Pose::from_translation(to_glam(point_m))),
+                Obstacle::Box {
+                    center_m,
+                    half_extents_m,
+                    orientation,
+                    ..
+                } => ColliderBuilder::new(SharedShape::cuboid(
+                    half_extents_m.x,
+                    half_extents_m.y,
+                    half_extents_m.z,
+                ))
+                .position(pose(center_m, orientation)),
+            };
+            colliders.insert(
+                builder
+                    .user_data(OBSTACLE_TAG + k as u128)
+                    .collision_groups(InteractionGroups::new(
+                        OBSTACLES,
+                        PIECES,
+                        InteractionTestMode::And,
+                    ))
+                    .active_collision_types(ActiveCollisionTypes::all()),
+            );
+        }
+        let filter = NeighbourFilter {
+            excluded: neighbour_pairs(&body.parents(), NEIGHBOUR_EXCLUSION_JOINTS),
+        };
+        let params = IntegrationParameters {
+            length_unit: settings.length_unit_m,
+            ..IntegrationParameters::default()
+        };
+        CollisionWorld {
+            colliders,
+            bodies: RigidBodySet::new(),
+            islands: IslandManager::new(),
+            broad_phase: BroadPhaseBvh::new(),
+            narrow_phase: NarrowPhase::new(),
+            pieces,
+            piece_lengths_m: lengths_m.to_vec(),
+            obstacles: obstacles.to_vec(),
+            filter,
+            prediction_m: params.prediction_distance(),
+        }
+    }
+
+    /// Distance ahead at which contacts are reported, m (rapier's prediction distance).
+    pub fn prediction_m(&self) -> f64 {
+        self.prediction_m
+    }
+
+    /// Move the colliders to `config` (resizing pieces whose length changed) and list the
+    /// contact points, with their normal force at this configuration under `law`.
+    pub fn detect(
+        &mut self,
+        body: &Body,
+        config: &Configuration,
+        lengths_m: &[f64],
+        law: &ContactLaw,
+        out: &mut Vec<ContactPoint>,
+    ) {
+        for (i, handle) in self.pieces.iter().enumerate() {
+            let collider = &mut self.colliders[*handle];
+            if lengths_m[i] != self.piece_lengths_m[i] {
+                let s = &body.segments[i];
+                collider.set_shape(piece_shape(lengths_m[i], s.width_m, s.thickness_m));
+                self.piece_lengths_m[i] = lengths_m[i];
+            }
+            collider.set_position(pose(&config.position_m[i], &config.orientation[i]));
+        }
+        CollisionPipeline::new().step(
+            self.prediction_m,
+            &mut self.islands,
+            &mut self.broad_phase,
+            &mut self.narrow_phase,
+            &mut self.bodies,
+            &mut self.colliders,
+            &self.filter,
+            &(),
+        );
+        out.clear();
+        for pair in self.narrow_phase.contact_pairs() {
+            let PairContacts::Rigid(rigid) = &pair.contacts else {
+                continue;
+            };
+            let tag1 = self.colliders[pair.collider1].user_data;
+            let tag2 = self.colliders[pair.collider2].user_data;
+            // Put a piece first: obstacles carry the tag bit.
+            let (piece_tag, other_tag, flipped) = if tag1 < OBSTACLE_TAG {
+                (tag1, tag2, false)
+            } else {
+                (tag2, tag1, true)
+            };
+            let piece = piece_tag as usize;
+            let (friction, obstacle_pose) = if other_tag >= OBSTACLE_TAG {
+                let k = (other_tag - OBSTACLE_TAG) as usize;
+                let handle = if flipped {
+                    pair.collider1
+                } else {
+                    pair.collider2
+                };
+                (
+                    self.obstacles[k].friction(),
+                    Some(*self.colliders[handle].position()),
+                )
+            } else {
+                (GEL_ON_GEL_FRICTION, None)
+            };
+            for manifold in &rigid.manifolds {
+                // rapier's local_n1 points from collider 1 towards collider 2.
+                let n1 = from_glam(manifold.local_n1);
+                let frame1 = if flipped {
+                    self.colliders[pair.collider1].position().rotation
+                } else {
+                    pose(&config.position_m[piece], &config.orientation[piece]).rotation
+                };
+                let n1_world = from_glam(frame1 * to_glam(&n1));
+                let normal = if flipped { n1_world } else { -n1_world };
+                for contact in &manifold.points {
+                    let (local_piece, local_other) = if flipped {
+                        (contact.local_p2, contact.local_p1)
+                    } else {
+                        (contact.local_p1, contact.local_p2)
+                    };
+                    let partner = match obstacle_pose {
+                        Some(p) => Partner::Fixed(from_glam(p * local_other)),
+                        None => Partner::Piece {
+                            index: other_tag as usize,
+                            local_m: from_glam(local_other),
+                        },
+                    };
+                    let mut point = ContactPoint {
+                        piece,
+                        local_m: from_glam(local_piece),
+                        partner,
+                        normal: normal.normalize(),
+                        friction,
+                        lagged_normal_force_n: 0.0,
+                    };
+                    let gap = point.gap_m(&config.position_m, &config.orientation);
+                    point.lagged_normal_force_n = law.stiffness_n_per_m * (-gap).max(0.0);
+                    out.push(point);
+                }
+            }
+        }
+    }
+}
+
+/// Every pair of pieces at most `joints` joints apart along the tree given by its parent
+/// list, as (smaller, larger) collider tags.
+fn neighbour_pairs(parents: &[Option<usize>], joints: usize) -> BTreeSet<(u128, u128)> {
+    let mut adjacent = vec![Vec::new(); parents.len()];
+    for (child, parent) in parents.iter().enumerate() {
+        if let Some(p) = parent {
+            adjacent[child].push(*p);
+            adjacent[*p].push(child);
+        }
+    }
+    let mut pairs = BTreeSet::new();
+    for start in 0..parents.len() {
+        let mut frontier = vec![start];
+        let mut seen = BTreeSet::from([start]);
+        for _ in 0..joints {
+            frontier = frontier
+                .iter()
+                .flat_map(|i| adjacent[*i].iter().copied())
+                .filter(|j| seen.insert(*j))
+                .collect();
+            for j in &frontier {
+                pairs.insert((start.min(*j) as u128, start.max(*j) as u128));
+            }
+        }
+    }
+    pairs
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn neighbour_pairs_within_two_joints() {
+        // Hub 0 with limbs 1–2 and 3–4.
+        let parents = [None, Some(0), Some(1), Some(0), Some(3)];
+        let pairs = neighbour_pairs(&parents, 2);
+        let expected = [(0, 1), (0, 2), (0, 3), (0, 4), (1, 2), (1, 3), (3, 4)];
+        assert_eq!(pairs, expected.into_iter().collect());
+    }
+}

@@ -1,0 +1,281 @@
+//! Contact response inside the implicit step: a stiff normal penalty and lagged,
+//! regularised Coulomb friction, both written as potentials of the step so that Newton
+//! treats them implicitly (stable for stiff gels at large steps).
+//!
+//! The contact geometry (which points touch, along which normal) is detected at the start
+//! of the step ([`super::collision`]) and frozen over it; the gap and slip are then exact
+//! functions of the piece poses. Per contact, with x_a the contact point on the piece,
+//! x_b its partner (a point on another piece, or fixed on an obstacle), n the normal
+//! pointing from b to a:
+//! - gap g = n·(x_a − x_b); normal energy ½ k min(g, 0)² (restitution 0: backward Euler
+//!   removes the approach velocity);
+//! - slip u = Pₜ[(x_a − x_a⁰) − (x_b − x_b⁰)] over the step, Pₜ = I − n nᵀ; friction
+//!   dissipation μ N⁰ h_ε(|u|) with N⁰ the normal force at the step start (lagged, as in
+//!   incremental-potential contact) and h_ε the Huber function with ε = v_slip·dt: a
+//!   sticking point creeps at most at v_slip·|fₜ|/(μN), so the thesis's no-slip legs
+//!   (§4.5.1) are approached as v_slip → 0.
+
+use super::so3::skew;
+use nalgebra::{Matrix3, Matrix6, UnitQuaternion, Vector3, Vector6};
+
+/// Penalty and friction constants shared by every contact.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactLaw {
+    /// Normal penalty stiffness per contact point, N/m.
+    pub stiffness_n_per_m: f64,
+    /// Slip speed below which friction acts as a stiff viscous stick, m/s.
+    pub slip_speed_m_per_s: f64,
+}
+
+/// Where the partner point of a contact lives.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Partner {
+    /// A fixed point on a static obstacle, world frame, m.
+    Fixed(Vector3<f64>),
+    /// A point on another piece, in that piece's frame, m.
+    Piece {
+        /// Piece index.
+        index: usize,
+        /// Point in the piece frame, m.
+        local_m: Vector3<f64>,
+    },
+}
+
+/// One contact point, frozen over a step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactPoint {
+    /// Piece that carries point a.
+    pub piece: usize,
+    /// Point a in the piece frame, m.
+    pub local_m: Vector3<f64>,
+    /// Point b.
+    pub partner: Partner,
+    /// Unit normal from b to a, world frame.
+    pub normal: Vector3<f64>,
+    /// Coulomb friction coefficient μ.
+    pub friction: f64,
+    /// Normal force at the step start, N (≥ 0; lags the friction bound by one step).
+    pub lagged_normal_force_n: f64,
+}
+
+/// Energy and per-piece derivatives of one contact at a trial pose.
+#[derive(Debug, Clone, Copy)]
+pub struct ContactTerm {
+    /// Contact energy, J.
+    pub energy_j: f64,
+    /// Gradient with respect to (translation, world rotation) of the piece.
+    pub grad_a: Vector6<f64>,
+    /// Gauss–Newton Hessian block of the piece.
+    pub hess_a: Matrix6<f64>,
+    /// The same for the partner piece (zero for an obstacle).
+    pub grad_b: Vector6<f64>,
+    /// Partner Hessian block.
+    pub hess_b: Matrix6<f64>,
+}
+
+/// World position of a point fixed in a piece frame, and its lever arm from the centre.
+fn world_point(
+    position_m: &[Vector3<f64>],
+    orientation: &[UnitQuaternion<f64>],
+    piece: usize,
+    local_m: &Vector3<f64>,
+) -> (Vector3<f64>, Vector3<f64>) {
+    let arm = orientation[piece] * local_m;
+    (position_m[piece] + arm, arm)
+}
+
+/// Jacobian of a body point with respect to (δx, δφ): [I, −[r]×].
+fn point_jacobian(arm: &Vector3<f64>) -> nalgebra::Matrix3x6<f64> {
+    let mut j = nalgebra::Matrix3x6::zeros();
+    j.fixed_view_mut::<3, 3>(0, 0)
+        .copy_from(&Matrix3::identity());
+    j.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-skew(arm)));
+    j
+}
+
+impl ContactPoint {
+    /// Normal gap at a pose, m (negative when interpenetrating).
+    pub fn gap_m(&self, position_m: &[Vector3<f64>], orientation: &[UnitQuaternion<f64>]) -> f64 {
+        let (a, _) = world_point(position_m, orientation, self.piece, &self.local_m);
+        let b = match self.partner {
+            Partner::Fixed(p) => p,
+            Partner::Piece { index, local_m } => {
+                world_point(position_m, orientation, index, &local_m).0
+            }
+        };
+        self.normal.dot(&(a - b))
+    }
+
+    /// Energy and derivatives at the trial pose (`position_m`, `orientation`) for a step
+    /// of `dt_s` that started at (`start_position_m`, `start_orientation`).
+    ///
+    /// For a piece–piece contact the coupling block between the two pieces is replaced by
+    /// doubling each diagonal block: [[A, −A], [−A, A]] ≼ 2·diag(A, A), so the Newton
+    /// matrix keeps the body's tree structure and stays an upper bound (a descent direction
+    /// for the line search).
+    #[allow(clippy::too_many_arguments)]
+    pub fn evaluate(
+        &self,
+        law: &ContactLaw,
+        position_m: &[Vector3<f64>],
+        orientation: &[UnitQuaternion<f64>],
+        start_position_m: &[Vector3<f64>],
+        start_orientation: &[UnitQuaternion<f64>],
+        dt_s: f64,
+        derivatives: bool,
+    ) -> ContactTerm {
+        let (a, arm_a) = world_point(position_m, orientation, self.piece, &self.local_m);
+        let (a0, _) = world_point(
+            start_position_m,
+            start_orientation,
+            self.piece,
+            &self.local_m,
+        );
+        let (b, b0, arm_b) = match self.partner {
+            Partner::Fixed(p) => (p, p, None),
+            Partner::Piece { index, local_m } => {
+                let (b, arm) = world_point(position_m, orientation, index, &local_m);
+                let (b0, _) = world_point(start_position_m, start_orientation, index, &local_m);
+                (b, b0, Some((index, arm)))
+            }
+        };
+        let n = self.normal;
+        let gap = n.dot(&(a - b));
+        let mut energy = 0.0;
+        // Gradient and Hessian with respect to the relative point position a − b.
+        let mut force_grad = Vector3::zeros();
+        let mut hess = Matrix3::zeros();
+        if gap < 0.0 {
+            let k = law.stiffness_n_per_m;
+            energy += 0.5 * k * gap * gap;
+            force_grad += k * gap * n;
+            hess += k * n * n.transpose();
+        }
+        let bound = self.friction * self.lagged_normal_force_n;
+        if bound > 0.0 {
+            let tangent = Matrix3::identity() - n * n.transpose();
+            let slip = tangent * ((a - a0) - (b - b0));
+            let eps = law.slip_speed_m_per_s * dt_s;
+            let s = slip.norm();
+            if s <= eps {
+                energy += bound * s * s / (2.0 * eps);
+                force_grad += bound / eps * slip;
+                hess += bound / eps * tangent;
+            } else {
+                let dir = slip / s;
+                energy += bound * (s - 0.5 * eps);
+                force_grad += bound * dir;
+                hess += bound / s * (tangent - dir * dir.transpose());
+            }
+        }
+        let mut term = ContactTerm {
+            energy_j: energy,
+            grad_a: Vector6::zeros(),
+            hess_a: Matrix6::zeros(),
+            grad_b: Vector6::zeros(),
+            hess_b: Matrix6::zeros(),
+        };
+        if !derivatives || energy == 0.0 {
+            return term;
+        }
+        let share = if arm_b.is_some() { 2.0 } else { 1.0 };
+        let ja = point_jacobian(&arm_a);
+        term.grad_a = ja.transpose() * force_grad;
+        term.hess_a = share * ja.transpose() * hess * ja;
+        if let Some((_, arm)) = arm_b {
+            let jb = point_jacobian(&arm);
+            term.grad_b = -(jb.transpose() * force_grad);
+            term.hess_b = share * jb.transpose() * hess * jb;
+        }
+        term
+    }
+
+    /// Index of the partner piece, if any.
+    pub fn partner_piece(&self) -> Option<usize> {
+        match self.partner {
+            Partner::Fixed(_) => None,
+            Partner::Piece { index, .. } => Some(index),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn floor_contact(local: Vector3<f64>) -> ContactPoint {
+        ContactPoint {
+            piece: 0,
+            local_m: local,
+            partner: Partner::Fixed(Vector3::new(0.0, 0.0, 0.0)),
+            normal: Vector3::z(),
+            friction: 2.0,
+            lagged_normal_force_n: 0.3,
+        }
+    }
+
+    /// Gradients match central differences of the energy (translations and rotations).
+    #[test]
+    fn gradient_matches_finite_differences() {
+        let law = ContactLaw {
+            stiffness_n_per_m: 50.0,
+            slip_speed_m_per_s: 1e-3,
+        };
+        let c = floor_contact(Vector3::new(0.002, -0.001, -0.0005));
+        let start_x = vec![Vector3::new(0.0, 0.0, 0.0004)];
+        let start_q = vec![UnitQuaternion::from_scaled_axis(Vector3::new(
+            0.1, 0.0, 0.0,
+        ))];
+        let dt = 0.01;
+        // Both friction branches: slip inside and outside the Huber zone ε = 1e-5 m.
+        for shift in [
+            Vector3::new(3e-6, 2e-6, -1e-4),
+            Vector3::new(4e-5, -1e-5, -1e-4),
+        ] {
+            let x = vec![start_x[0] + shift];
+            let q = vec![UnitQuaternion::from_scaled_axis(Vector3::new(
+                0.12, -0.05, 0.02,
+            ))];
+            let t = c.evaluate(&law, &x, &q, &start_x, &start_q, dt, true);
+            assert!(t.energy_j > 0.0);
+            let h = 1e-8;
+            for k in 0..6 {
+                let energy_at = |sign: f64| {
+                    let mut d = Vector6::zeros();
+                    d[k] = sign * h;
+                    let xp = vec![x[0] + d.fixed_rows::<3>(0)];
+                    let qp = vec![
+                        UnitQuaternion::from_scaled_axis(Vector3::from(d.fixed_rows::<3>(3)))
+                            * q[0],
+                    ];
+                    c.evaluate(&law, &xp, &qp, &start_x, &start_q, dt, false)
+                        .energy_j
+                };
+                let fd = (energy_at(1.0) - energy_at(-1.0)) / (2.0 * h);
+                // Central differences: O(h²) truncation plus rounding ~1e-16·E/h.
+                let scale = t.grad_a.norm();
+                assert!(
+                    (fd - t.grad_a[k]).abs() <= 1e-6 * scale,
+                    "component {k}: fd {fd} vs {}",
+                    t.grad_a[k]
+                );
+            }
+        }
+    }
+
+    /// A separated, unloaded contact contributes nothing.
+    #[test]
+    fn separated_contact_is_inert() {
+        let law = ContactLaw {
+            stiffness_n_per_m: 50.0,
+            slip_speed_m_per_s: 1e-3,
+        };
+        let mut c = floor_contact(Vector3::zeros());
+        c.lagged_normal_force_n = 0.0;
+        let x = vec![Vector3::new(0.1, 0.0, 1e-4)];
+        let q = vec![UnitQuaternion::identity()];
+        let t = c.evaluate(&law, &x, &q, &x, &q, 0.01, true);
+        assert_eq!(t.energy_j, 0.0);
+        assert_eq!(t.grad_a, Vector6::zeros());
+    }
+}

@@ -1,0 +1,142 @@
+//! rapier-detected contact resolved inside the implicit step: resting, Coulomb sliding
+//! and sticking on an incline, box obstacles.
+
+use gelsim::scene::Scene;
+use gelsim::sim::Simulation;
+
+const G: f64 = 9.80665;
+
+/// A dark, field-free single-piece plate (10 × 5 × 0.5 mm, sp1 gel) in a scene with the
+/// given environment block.
+fn plate_scene(environment: &str, dt_s: f64) -> Simulation {
+    let text = format!(
+        "name: plate\nduration_s: 1\n\
+         robot: {{kind: strip, length_m: 0.01, width_m: 0.005, thickness_m: 0.0005, segments: 1}}\n\
+         material: {{preset: sp1}}\n\
+         environment: {environment}\n\
+         solver: {{dt_s: {dt_s}}}\n"
+    );
+    Simulation::from_scene(&Scene::from_yaml_str(&text).unwrap()).unwrap()
+}
+
+fn weight_n(sim: &Simulation) -> f64 {
+    sim.body().mass_kg() * G
+}
+
+/// On a flat floor the plate settles on its four bottom corners: the penalty force
+/// carries the weight, so it sinks W / (4k).
+#[test]
+fn resting_plate_sinks_by_weight_over_stiffness() {
+    let mut sim = plate_scene("{floor: {}}", 1e-3);
+    assert!(sim.submodels().contact.active);
+    sim.run_until(0.5, |_| {}).unwrap();
+    assert_eq!(
+        sim.contacts().len(),
+        4,
+        "a box on a plane touches at 4 corners"
+    );
+    let k = 100.0; // solver default contact_stiffness_n_per_m
+    let sink = weight_n(&sim) / (4.0 * k);
+    let z = sim.observe().centroid_m[2];
+    let expected = 0.25e-3 - sink;
+    // Backward Euler on the normal mode (ω·dt ≈ 2.3) has decayed to rounding after 500
+    // steps; the Newton tolerance (1e-9 of the piece length) bounds the rest.
+    assert!(
+        (z - expected).abs() < 1e-3 * sink,
+        "z = {z}, expected {expected} (sink {sink})"
+    );
+    let obs = sim.observe();
+    assert!(
+        obs.orientation_xyzw[3] > 1.0 - 1e-12,
+        "the plate stays level"
+    );
+}
+
+/// Velocity along the slope, m/s (positive uphill), from the last step.
+fn slope_speed(sim: &mut Simulation, incline_deg: f64) -> f64 {
+    let before = sim.configuration().position_m[0];
+    sim.step().unwrap();
+    let after = sim.configuration().position_m[0];
+    let a = incline_deg.to_radians();
+    let uphill = nalgebra::Vector3::new(a.cos(), 0.0, a.sin());
+    (after - before).dot(&uphill) / sim.dt_s()
+}
+
+/// Above the friction angle the plate slides with Coulomb's acceleration
+/// g (sin a − μ cos a); backward Euler gives v = a·t exactly for a constant force.
+#[test]
+fn plate_slides_down_a_steep_incline_at_the_coulomb_rate() {
+    let (incline, mu) = (9.0_f64, 0.1);
+    let mut sim = plate_scene(
+        &format!("{{floor: {{incline_deg: {incline}, friction: {mu}}}}}"),
+        1e-3,
+    );
+    sim.run_until(0.3, |_| {}).unwrap();
+    let v1 = slope_speed(&mut sim, incline);
+    sim.run_until(0.6, |_| {}).unwrap();
+    let v2 = slope_speed(&mut sim, incline);
+    let a = incline.to_radians();
+    let expected = -G * (a.sin() - mu * a.cos());
+    let measured = (v2 - v1) / 0.3;
+    // The lagged normal force equals the current one once the normal mode has settled
+    // (≫ 1/ω); what remains is the Newton tolerance.
+    assert!(
+        (measured - expected).abs() < 1e-4 * expected.abs(),
+        "acceleration {measured} m/s², Coulomb {expected}"
+    );
+}
+
+/// Below the friction angle the plate sticks: it creeps at most at the regularisation
+/// speed times |fₜ|/(μN) = tan a / μ.
+#[test]
+fn plate_sticks_on_an_incline_below_the_friction_angle() {
+    let (incline, mu) = (9.0_f64, 2.0);
+    let mut sim = plate_scene(
+        &format!("{{floor: {{incline_deg: {incline}, friction: {mu}}}}}"),
+        1e-3,
+    );
+    sim.run_until(0.5, |_| {}).unwrap();
+    let v = slope_speed(&mut sim, incline);
+    let slip = 1e-5; // solver default slip_speed_m_per_s
+    let bound = slip * incline.to_radians().tan() / mu;
+    assert!(v.abs() <= bound * 1.01, "creep {v} m/s, bound {bound}");
+    assert!(v < 0.0, "any creep is downhill");
+}
+
+/// A box in the way stops a plate sliding on a frictionless floor: the plate does not
+/// pass through it.
+#[test]
+fn box_obstacle_stops_a_sliding_plate() {
+    // Floor tilted 9° down toward −x, box at x = −10 mm standing on it.
+    let mut sim = plate_scene(
+        "{floor: {incline_deg: 9, friction: 0}, obstacles: [{center_m: [-0.0125, 0, 0], \
+         size_m: [0.005, 0.02, 0.02], yaw_deg: 0, friction: 0}]}",
+        1e-3,
+    );
+    sim.run_until(1.0, |_| {}).unwrap();
+    let x = sim.configuration().position_m[0].x;
+    // The leading corner of the tilted plate (top edge of its end face) is the point
+    // nearest the box face at x = −10 mm: L/2·cos a + h/2·sin a ahead of the centre.
+    let a = 9.0_f64.to_radians();
+    let corner = x - 0.005 * a.cos() - 0.00025 * a.sin();
+    // It presses on the face with about m g sin a ≈ 1.2e-4 N, so the penalty lets it in
+    // by ~1 µm (k = 100 N/m per point); 3 µm allows for the split between two corners.
+    assert!(
+        (corner + 0.010).abs() < 3e-6,
+        "leading corner at {corner} m, box face at -0.010 m"
+    );
+    let v = slope_speed(&mut sim, 9.0);
+    assert!(
+        v.abs() < 1e-4,
+        "the plate has come to rest against the box: {v} m/s"
+    );
+}
+
+/// Without a floor or obstacle no collision detection runs at all.
+#[test]
+fn no_solids_means_no_contact_model() {
+    let sim = plate_scene("{gravity_m_per_s2: [0, 0, 0]}", 1e-3);
+    assert!(!sim.submodels().contact.active);
+    assert!(!sim.submodels().self_contact.active);
+    assert!(sim.contacts().is_empty());
+}
