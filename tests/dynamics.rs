@@ -75,7 +75,7 @@ fn rigid_magnet_slip_rate(omega_over_critical: f64) -> (f64, f64, f64) {
     };
     let body = Body::strip(&material, sheet, 5e-3, 5e-3, 1, false);
     let mech = Mechanics::new(&body, &[RestShapeState::flat()]);
-    let placement = body.strip_placement();
+    let placement = body.rest_placement(&vec![RestShapeState::flat(); body.segments.len()]);
     let mut state = BodyState::at_rest(Configuration {
         position_m: placement.position_m,
         orientation: placement.orientation,

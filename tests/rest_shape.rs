@@ -78,7 +78,7 @@ fn uniform_rest_curvature_is_a_circular_arc_of_radius_one_over_kappa0() {
         n
     ];
     let mech = Mechanics::new(&body, &rest);
-    let placement = body.strip_placement();
+    let placement = body.rest_placement(&vec![RestShapeState::flat(); body.segments.len()]);
     let mut state = BodyState::at_rest(Configuration {
         position_m: placement.position_m,
         orientation: placement.orientation,

@@ -181,6 +181,21 @@ impl Body {
         parent
     }
 
+    /// Corners of every piece in `placement` (lengths from `rest`), m.
+    pub fn corners_m(&self, placement: &Placement, rest: &[RestShapeState]) -> Vec<Vector3<f64>> {
+        let mut corners = Vec::with_capacity(8 * self.segments.len());
+        for (i, seg) in self.segments.iter().enumerate() {
+            let half =
+                0.5 * Vector3::new(seg.current_length_m(&rest[i]), seg.width_m, seg.thickness_m);
+            for k in 0..8 {
+                let sign = |bit: usize| if k & bit == 0 { -1.0 } else { 1.0 };
+                let local = Vector3::new(sign(1) * half.x, sign(2) * half.y, sign(4) * half.z);
+                corners.push(placement.position_m[i] + placement.orientation[i] * local);
+            }
+        }
+        corners
+    }
+
     /// Total mass, kg.
     pub fn mass_kg(&self) -> f64 {
         self.segments.iter().map(|s| s.mass_kg).sum()
@@ -269,20 +284,6 @@ impl Body {
         }
     }
 
-    /// Flat placement of a strip whose root end is at the origin, along +x.
-    pub fn strip_placement(&self) -> Placement {
-        let mut x = 0.0;
-        let mut position_m = Vec::with_capacity(self.segments.len());
-        for s in &self.segments {
-            position_m.push(Vector3::new(x + 0.5 * s.length_m, 0.0, 0.0));
-            x += s.length_m;
-        }
-        Placement {
-            position_m,
-            orientation: vec![UnitQuaternion::identity(); self.segments.len()],
-        }
-    }
-
     /// The chapter-4 cross walker: a rigid square-ish hub with two walking legs along ±x
     /// and two side arms along ±y, each limb `segments_per_limb` pieces.
     pub fn walker(material: &Material, sheet: Sheet, geometry: &WalkerGeometry) -> Body {
@@ -347,14 +348,14 @@ impl Body {
         }
     }
 
-    /// Flat placement of a walker with its hub at the origin.
-    pub fn tree_placement(&self) -> Placement {
+    /// Placement in the rest shape `rest`: every joint at its rest rotation, roots (the
+    /// hub, or the first piece of a free strip) at the origin, clamps where they are.
+    pub fn rest_placement(&self, rest: &[RestShapeState]) -> Placement {
         let n = self.segments.len();
         let mut position_m = vec![Vector3::zeros(); n];
         let mut orientation = vec![UnitQuaternion::identity(); n];
-        let flat = vec![RestShapeState::flat(); n];
         // Joints are listed parents-first, so one pass places every child.
-        for (joint, params) in self.joints.iter().zip(self.joint_params(&flat)) {
+        for (joint, params) in self.joints.iter().zip(self.joint_params(rest)) {
             let (point, frame) = match &joint.parent {
                 Attachment::World { position_m, frame } => (*position_m, *frame),
                 Attachment::SegmentTip(p) => (
@@ -370,8 +371,9 @@ impl Body {
                     orientation[*body] * frame,
                 ),
             };
-            orientation[joint.child] = frame;
-            position_m[joint.child] = point - frame * params.child_offset_m;
+            let q = frame * so3::exp(&params.rest_rotation);
+            orientation[joint.child] = q;
+            position_m[joint.child] = point - q * params.child_offset_m;
         }
         Placement {
             position_m,

@@ -9,6 +9,7 @@
 mod error;
 mod field;
 mod hints;
+mod initial;
 mod light;
 mod material;
 mod robot;
@@ -23,6 +24,7 @@ use serde::{Deserialize, Serialize};
 
 pub use error::{SceneError, Violation};
 pub use field::{Constant, FieldSpec, Oscillating, Plane, Program, ProgramStep, Rotating, Sense};
+pub use initial::Initial;
 pub use light::{Light, Spot, W_PER_M2_PER_MW_PER_CM2};
 pub use material::MaterialSpec;
 pub use robot::{Clamp, Robot, Strip, Walker};
@@ -62,6 +64,9 @@ pub struct Scene {
     /// Surroundings; default standard gravity.
     #[serde(default)]
     pub environment: Environment,
+    /// Start state; default flat and dark.
+    #[serde(default)]
+    pub initial: Initial,
     /// Numerical settings; defaults in [`Solver::default`].
     #[serde(default)]
     pub solver: Solver,
@@ -195,6 +200,7 @@ impl Scene {
                 c.within(format!("obstacles[{i}]"), |c| obstacle.check(c));
             }
         });
+        c.within("initial", |c| self.initial.check(c));
         let thickness_m = thickness_ok.then(|| self.robot.thickness_m());
         c.within("solver", |c| self.solver.check(c, thickness_m));
         let violations = c.finish();

@@ -2,67 +2,80 @@
 
 use crate::model::body::{Attachment, Body, Placement, Sheet, WalkerGeometry};
 use crate::model::collision::Obstacle;
+use crate::model::eigenstrain::RestShapeState;
 use crate::model::field::FieldProgram;
 use crate::model::light::{LightSource, Spot};
 use crate::model::material::Material;
 use crate::scene::{Clamp, Environment, FieldSpec, Floor, Light, Robot};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 
-/// Body and its initial flat placement in the world. On a floor the placement is in the
-/// floor's frame, with the underside of the sheet `position_m[2]` above the surface.
-pub fn body_and_placement(
-    robot: &Robot,
-    material: &Material,
-    floor: Option<&Floor>,
-) -> (Body, Placement) {
-    let (mut body, mut placement, pose) = match robot {
-        Robot::Strip(s) => {
-            let sheet = Sheet {
+/// The rod network of a robot.
+pub fn body(robot: &Robot, material: &Material) -> Body {
+    match robot {
+        Robot::Strip(s) => Body::strip(
+            material,
+            Sheet {
                 thickness_m: s.thickness_m,
                 wire_angle_rad: s.wire_angle_deg.to_radians(),
-            };
-            let clamped = s.clamp == Clamp::Root;
-            let body = Body::strip(
-                material,
-                sheet,
-                s.length_m,
-                s.width_m,
-                s.segments as usize,
-                clamped,
-            );
-            let mut placement = body.strip_placement();
-            if !clamped {
-                // A free strip is placed by its centre.
-                placement
-                    .position_m
-                    .iter_mut()
-                    .for_each(|p| p.x -= 0.5 * s.length_m);
-            }
-            (body, placement, pose(s.position_m, s.heading_deg))
-        }
-        Robot::Walker(w) => {
-            let sheet = Sheet {
+            },
+            s.length_m,
+            s.width_m,
+            s.segments as usize,
+            s.clamp == Clamp::Root,
+        ),
+        Robot::Walker(w) => Body::walker(
+            material,
+            Sheet {
                 thickness_m: w.thickness_m,
                 wire_angle_rad: w.wire_angle_deg.to_radians(),
-            };
-            let geometry = WalkerGeometry {
+            },
+            &WalkerGeometry {
                 hub_length_m: w.hub_length_m,
                 hub_width_m: w.hub_width_m,
                 leg_length_m: w.leg_length_m,
                 arm_length_m: w.arm_length_m,
                 limb_width_m: w.limb_width_m,
                 segments_per_limb: w.segments_per_limb as usize,
-            };
-            let body = Body::walker(material, sheet, &geometry);
-            let placement = body.tree_placement();
-            (body, placement, pose(w.position_m, w.heading_deg))
-        }
+            },
+        ),
+    }
+}
+
+/// Initial placement of `body` in its rest shape `rest`, and its clamps moved with it.
+///
+/// A clamped strip is placed by its root. A free body is placed by its mass centroid at
+/// `position_m`; on a floor the placement is in the floor's frame and `position_m[2]`
+/// is the clearance of the body's lowest corner above the surface.
+pub fn place(
+    robot: &Robot,
+    body: &mut Body,
+    rest: &[RestShapeState],
+    floor: Option<&Floor>,
+) -> Placement {
+    let (position_m, heading_deg, clamped) = match robot {
+        Robot::Strip(s) => (s.position_m, s.heading_deg, s.clamp == Clamp::Root),
+        Robot::Walker(w) => (w.position_m, w.heading_deg, false),
     };
+    let mut placement = body.rest_placement(rest);
+    if !clamped {
+        let centroid = body
+            .segments
+            .iter()
+            .zip(&placement.position_m)
+            .fold(Vector3::zeros(), |acc, (s, x)| acc + s.mass_kg * x)
+            / body.mass_kg();
+        let lowest = body
+            .corners_m(&placement, rest)
+            .iter()
+            .map(|c| c.z)
+            .fold(f64::INFINITY, f64::min);
+        let z0 = if floor.is_some() { lowest } else { centroid.z };
+        let shift = Vector3::new(centroid.x, centroid.y, z0);
+        placement.position_m.iter_mut().for_each(|x| *x -= shift);
+    }
+    let pose = pose(position_m, heading_deg);
     let pose = match floor {
-        Some(f) => {
-            let lift = Translation3::new(0.0, 0.0, 0.5 * robot.thickness_m());
-            floor_frame(f) * lift * pose
-        }
+        Some(f) => floor_frame(f) * pose,
         None => pose,
     };
     for (x, q) in placement
@@ -79,7 +92,7 @@ pub fn body_and_placement(
             *frame = pose.rotation * *frame;
         }
     }
-    (body, placement)
+    placement
 }
 
 fn pose(position_m: [f64; 3], heading_deg: f64) -> Isometry3<f64> {

@@ -28,7 +28,14 @@ pub struct Chemistry {
     next_s: f64,
     log_strain: Vec<f64>,
     modulus: Vec<f64>,
+    /// Sim time at which the rest shape froze, s (`None` while it still evolves).
+    frozen_at_s: Option<f64>,
 }
+
+/// The rest shape counts as settled when, under constant light, no piece's rest strain
+/// (κ₀·h, ε̄₀ and the stiffness factors) is more than this away from its target; its
+/// remaining change is then far below the curvature strains (κh ~ 0.1) that matter.
+const SETTLED_STRAIN: f64 = 1e-6;
 
 impl Chemistry {
     /// A dark, flat start. `swelling` false keeps the rest shape flat (chemistry only).
@@ -54,7 +61,23 @@ impl Chemistry {
             next_s: 0.0,
             log_strain: vec![0.0; layers],
             modulus: vec![0.0; layers],
+            frozen_at_s: None,
         }
+    }
+
+    /// Expose the flat body to `lights` as they are at t = 0 for `duration_s` before the
+    /// run starts (chemistry and swelling only; the mechanics then starts from the
+    /// resulting rest shape).
+    pub fn pre_expose(&mut self, lights: &[LightSource], config: &Configuration, duration_s: f64) {
+        let steps = (duration_s / self.dt_s).round() as u64;
+        for _ in 0..steps {
+            self.advance(0.0, lights, config);
+        }
+    }
+
+    /// Sim time at which the rest shape froze (swelling settled under constant light).
+    pub fn frozen_at_s(&self) -> Option<f64> {
+        self.frozen_at_s
     }
 
     /// Rest shape of every segment.
@@ -78,11 +101,28 @@ impl Chemistry {
         lights: &[LightSource],
         config: &Configuration,
     ) -> bool {
-        if t_s + 1e-12 < self.next_s {
+        if self.frozen_at_s.is_some() || t_s + 1e-12 < self.next_s {
             return false;
         }
         self.next_s += self.dt_s;
+        let largest_change = self.advance(t_s, lights, config);
+        let keep = (-self.dt_s / self.material.swelling_time_s).exp();
+        let constant_light = lights
+            .iter()
+            .all(|l| l.start_s <= t_s && l.stop_s == f64::INFINITY);
+        // A step changes the rest state by (target − state)(1 − e^{−dt/τ}).
+        if constant_light && largest_change < SETTLED_STRAIN * (1.0 - keep) {
+            self.frozen_at_s = Some(t_s);
+        }
+        self.swelling.is_some()
+    }
+
+    /// One chemistry step with the lights at `t_s`; returns the largest change of a rest
+    /// strain (κ₀·h, ε̄₀, stiffness factors) over the step.
+    fn advance(&mut self, t_s: f64, lights: &[LightSource], config: &Configuration) -> f64 {
         let dt = self.dt_s;
+        let h = self.grid.thickness_m();
+        let mut largest: f64 = 0.0;
         for (i, column) in self.columns.iter_mut().enumerate() {
             let Some(column) = column else { continue };
             let top_normal = config.orientation[i] * Vector3::z();
@@ -101,9 +141,19 @@ impl Chemistry {
                     &self.modulus,
                     law.reference_shear_modulus_pa(),
                 );
+                let before = self.rest[i];
                 self.rest[i].relax_toward(&target, dt, self.material.swelling_time_s);
+                let after = &self.rest[i];
+                largest = largest
+                    .max((after.curvature_per_m - before.curvature_per_m).abs() * h)
+                    .max((after.axial_strain - before.axial_strain).abs())
+                    .max((after.bending_stiffness_factor - before.bending_stiffness_factor).abs())
+                    .max((after.axial_stiffness_factor - before.axial_stiffness_factor).abs());
+            } else {
+                // Chemistry without swelling never freezes (nothing to settle).
+                largest = f64::INFINITY;
             }
         }
-        self.swelling.is_some()
+        largest
     }
 }

@@ -100,11 +100,12 @@ impl Simulation {
     pub fn from_scene(scene: &Scene) -> Result<Self, SimError> {
         let submodels = SubModels::choose(scene)?;
         let material = scene.material();
-        let (body, placement) =
-            build::body_and_placement(&scene.robot, &material, scene.environment.floor.as_ref());
+        let mut body = build::body(&scene.robot, &material);
         let n = body.segments.len();
         let flat_rest = vec![RestShapeState::flat(); n];
-        let chemistry = submodels.photochemistry.active.then(|| {
+        let floor = scene.environment.floor.as_ref();
+        let flat = build::place(&scene.robot, &mut body.clone(), &flat_rest, floor);
+        let mut chemistry = submodels.photochemistry.active.then(|| {
             let grid = LayerGrid::graded(
                 scene.robot.thickness_m(),
                 scene.solver.chemistry_layers as usize,
@@ -119,7 +120,19 @@ impl Simulation {
                 submodels.swelling.active,
             )
         });
-        let mech = Mechanics::new(&body, &flat_rest);
+        let lights: Vec<LightSource> = scene.lights.iter().map(build::light_source).collect();
+        if let Some(chem) = &mut chemistry {
+            let flat_config = Configuration {
+                position_m: flat.position_m,
+                orientation: flat.orientation,
+            };
+            chem.pre_expose(&lights, &flat_config, scene.initial.pre_exposure_s);
+        }
+        let rest = chemistry
+            .as_ref()
+            .map_or(flat_rest.clone(), |c| c.rest().to_vec());
+        let placement = build::place(&scene.robot, &mut body, &rest, floor);
+        let mech = Mechanics::new(&body, &rest);
         let stepper = Stepper::new(&body);
         let gravity_m_per_s2 = if submodels.gravity.active {
             Vector3::from(scene.environment.gravity_m_per_s2)
@@ -155,7 +168,7 @@ impl Simulation {
             material,
             chemistry,
             flat_rest,
-            lights: scene.lights.iter().map(build::light_source).collect(),
+            lights,
             field: if submodels.magnetics.active {
                 build::field_program(&scene.field)
             } else {

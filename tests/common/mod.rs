@@ -62,7 +62,7 @@ impl Cantilever {
         let body = Body::strip(&material, sheet, LENGTH_M, WIDTH_M, segments, true);
         let rest = vec![RestShapeState::flat(); segments];
         let mech = Mechanics::new(&body, &rest);
-        let placement = body.strip_placement();
+        let placement = body.rest_placement(&vec![RestShapeState::flat(); body.segments.len()]);
         let state = BodyState::at_rest(Configuration {
             position_m: placement.position_m,
             orientation: placement.orientation,
