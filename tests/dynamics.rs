@@ -4,8 +4,9 @@ mod common;
 use common::Cantilever;
 use gelsim::model::body::{Body, Sheet};
 use gelsim::model::eigenstrain::RestShapeState;
+use gelsim::model::fluid::{Drag, FluidLoads, Medium, PieceFluid};
 use gelsim::model::integrator::{
-    BodyState, Configuration, Dynamics, Loads, Mechanics, NewtonSettings, SegmentDrag, Stepper,
+    BodyState, Configuration, Dynamics, Loads, Mechanics, NewtonSettings, Stepper,
 };
 use gelsim::model::material::Material;
 use nalgebra::Vector3;
@@ -29,7 +30,7 @@ fn cantilever_first_mode_matches_euler_bernoulli() {
     let loads = Loads {
         field_t: Vector3::zeros(),
         gravity_m_per_s2: Vector3::zeros(),
-        drag: &[],
+        fluid: None,
     };
     let mut crossings = Vec::new();
     let mut previous = c.tip_over_length().z;
@@ -85,10 +86,18 @@ fn rigid_magnet_slip_rate(omega_over_critical: f64) -> (f64, f64, f64) {
     let zeta = 3e-8;
     let omega_c = moment * field / zeta;
     let omega = omega_over_critical * omega_c;
-    let drag = [SegmentDrag {
-        linear_n_s_per_m: Vector3::repeat(1e-3),
-        angular_n_m_s: Vector3::repeat(zeta),
-    }];
+    // Pure linear rotational drag: no added mass, buoyancy or translational drag.
+    let fluid = FluidLoads {
+        medium: Medium::water_20c(),
+        pieces: vec![PieceFluid {
+            drag: Drag {
+                angular_linear_n_m_s: Vector3::repeat(zeta),
+                ..Drag::default()
+            },
+            ..PieceFluid::default()
+        }],
+        bubble: None,
+    };
     let mut stepper = Stepper::new(&body);
     let dt = 2e-3 / omega_c;
     let steps = (40.0 * TAU / omega_c / dt) as usize;
@@ -103,7 +112,7 @@ fn rigid_magnet_slip_rate(omega_over_critical: f64) -> (f64, f64, f64) {
         let loads = Loads {
             field_t: b,
             gravity_m_per_s2: Vector3::zeros(),
-            drag: &drag,
+            fluid: Some(&fluid),
         };
         stepper.step(
             &body,

@@ -87,7 +87,7 @@ fn uniform_rest_curvature_is_a_circular_arc_of_radius_one_over_kappa0() {
     let loads = Loads {
         field_t: Vector3::zeros(),
         gravity_m_per_s2: Vector3::zeros(),
-        drag: &[],
+        fluid: None,
     };
     let newton = NewtonSettings {
         tolerance: 1e-13,

@@ -1,9 +1,11 @@
 //! Implicit (backward-Euler) time step of the rod network, solved by Newton's method.
 //!
 //! One step minimises the incremental potential
-//! Φ(q) = ½|q ⊖ q̂|²_M / dt² + ½|q ⊖ qₙ|²_C / dt + U_elastic(q) + U_mag(q) + U_grav(q),
-//! q̂ = qₙ ⊕ dt·vₙ, whose stationarity is M(vₙ₊₁ − vₙ)/dt = f(qₙ₊₁) − C vₙ₊₁: backward
-//! Euler, unconditionally stable and dissipative. Rotations use world increments and
+//! Φ(q) = ½|q ⊖ q̂|²_M / dt² + dt·D((q ⊖ qₙ)/dt) + U_elastic(q) + U_mag(q) + U_grav(q),
+//! q̂ = qₙ ⊕ dt·vₙ, whose stationarity is M(vₙ₊₁ − vₙ)/dt = f(qₙ₊₁) − ∂D/∂v(vₙ₊₁):
+//! backward Euler, unconditionally stable and dissipative. D is the convex dissipation
+//! potential of the joint (Kelvin–Voigt) dampers and of the fluid drag; M includes the
+//! fluid's added mass, frozen in the world frame at the step start ([`super::fluid`]). Rotations use world increments and
 //! the exact log-map gradient; gyroscopic torques of the thin segments are neglected.
 //! The Newton matrix is block-tree structured and solved in O(N) ([`BlockTree`]);
 //! indefinite matrices (buckling, antiparallel fields) get a Levenberg–Marquardt shift
@@ -12,6 +14,7 @@
 use super::body::{Attachment, Body, JointParams};
 use super::eigenstrain::RestShapeState;
 use super::elastic::{ChildFrame, JointSpring, ParentFrame, evaluate_joint, joint_strain};
+use super::fluid::FluidLoads;
 use super::so3::{exp, left_jacobian_inverse, log, rotated_vector_hessian};
 use super::tree_solver::BlockTree;
 use nalgebra::{Matrix3, Matrix6, UnitQuaternion, Vector3, Vector6};
@@ -48,15 +51,6 @@ impl BodyState {
     }
 }
 
-/// Linear ambient drag on one piece, in its own frame.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SegmentDrag {
-    /// Force per velocity along the piece axes, N·s/m.
-    pub linear_n_s_per_m: Vector3<f64>,
-    /// Torque per angular velocity about the piece axes, N·m·s.
-    pub angular_n_m_s: Vector3<f64>,
-}
-
 /// External loads held constant over a step.
 #[derive(Debug, Clone, Copy)]
 pub struct Loads<'a> {
@@ -64,8 +58,8 @@ pub struct Loads<'a> {
     pub field_t: Vector3<f64>,
     /// Gravitational acceleration, m/s².
     pub gravity_m_per_s2: Vector3<f64>,
-    /// Per-piece drag, or empty for none.
-    pub drag: &'a [SegmentDrag],
+    /// Surrounding fluid (drag, added mass, buoyancy, bubble), or `None` for a dry body.
+    pub fluid: Option<&'a FluidLoads>,
 }
 
 /// Whether a step includes inertia.
@@ -133,14 +127,23 @@ impl Mechanics {
     }
 }
 
-/// Step-start data: predicted pose, frozen world inertia and drag, damped joint springs.
+/// Step-start data: predicted pose, frozen world inertia, damped joint springs.
 struct StepFrame {
     start: Configuration,
     predicted: Configuration,
+    /// Rotational inertia (with the fluid's added inertia), kg·m².
     inertia_world: Vec<Matrix3<f64>>,
-    drag_linear: Vec<Matrix3<f64>>,
-    drag_angular: Vec<Matrix3<f64>>,
+    /// Fluid terms of an inertial step in a fluid; `None` costs nothing per step.
+    fluid: Option<FluidFrame>,
     springs: Vec<JointSpring>,
+}
+
+/// Fluid data frozen at the step start.
+struct FluidFrame {
+    /// Piece orientation at the step start (the frame drag is measured in).
+    start_rotation: Vec<Matrix3<f64>>,
+    /// Translational mass with the added mass, kg.
+    mass_world: Vec<Matrix3<f64>>,
 }
 
 /// Reusable Newton workspace for one body.
@@ -265,23 +268,32 @@ impl Stepper {
         } else {
             start.clone()
         };
+        let rotation: Vec<Matrix3<f64>> = start
+            .orientation
+            .iter()
+            .map(|q| q.to_rotation_matrix().into_inner())
+            .collect();
         let world = |i: usize, d: &Vector3<f64>| {
-            let r = start.orientation[i].to_rotation_matrix().into_inner();
-            r * Matrix3::from_diagonal(d) * r.transpose()
+            rotation[i] * Matrix3::from_diagonal(d) * rotation[i].transpose()
         };
-        let inertia_world = (0..n).map(|i| world(i, &mech.inertia_body[i])).collect();
-        let (drag_linear, drag_angular) = if loads.drag.is_empty() || !inertial {
-            (vec![Matrix3::zeros(); n], vec![Matrix3::zeros(); n])
-        } else {
-            (
-                (0..n)
-                    .map(|i| world(i, &loads.drag[i].linear_n_s_per_m))
-                    .collect(),
-                (0..n)
-                    .map(|i| world(i, &loads.drag[i].angular_n_m_s))
-                    .collect(),
-            )
-        };
+        let mut inertia_world: Vec<Matrix3<f64>> =
+            (0..n).map(|i| world(i, &mech.inertia_body[i])).collect();
+        let fluid = loads.fluid.filter(|_| inertial).map(|fluid| {
+            let mass_world = body
+                .segments
+                .iter()
+                .zip(&fluid.pieces)
+                .enumerate()
+                .map(|(i, (seg, piece))| {
+                    inertia_world[i] += world(i, &piece.added_inertia_kg_m2);
+                    Matrix3::identity() * seg.mass_kg + world(i, &piece.added_mass_kg)
+                })
+                .collect();
+            FluidFrame {
+                start_rotation: rotation.clone(),
+                mass_world,
+            }
+        });
         let damping = if inertial { damping_time_s } else { 0.0 };
         let springs = body
             .joints
@@ -297,8 +309,7 @@ impl Stepper {
             start,
             predicted,
             inertia_world,
-            drag_linear,
-            drag_angular,
+            fluid,
             springs,
         }
     }
@@ -329,44 +340,75 @@ impl Stepper {
             let mut h = Matrix6::zeros();
             // Potentials linear in the pose are measured from the step start (rounding).
             let dx0 = x - frame.start.position_m[i];
-            let weight = seg.mass_kg * loads.gravity_m_per_s2;
+            // Net weight (m − ρ_f V) g: buoyancy acts on the body's own mass only.
+            let displaced = loads.fluid.map_or(0.0, |f| f.pieces[i].displaced_mass_kg);
+            let weight = (seg.mass_kg - displaced) * loads.gravity_m_per_s2;
             merit -= weight.dot(&dx0);
             g.fixed_rows_mut::<3>(0).sub_assign(&weight);
-            let m_world = q * seg.moment_body_am2;
-            let m_start = frame.start.orientation[i] * seg.moment_body_am2;
-            merit -= loads.field_t.dot(&(m_world - m_start));
-            g.fixed_rows_mut::<3>(3)
-                .sub_assign(&m_world.cross(&loads.field_t));
-            h.fixed_view_mut::<3, 3>(3, 3)
-                .sub_assign(&rotated_vector_hessian(&loads.field_t, &m_world));
+            add_rotated_vector_potential(
+                &mut merit,
+                &mut g,
+                &mut h,
+                &loads.field_t,
+                &(q * seg.moment_body_am2),
+                &(frame.start.orientation[i] * seg.moment_body_am2),
+            );
+            if let Some(bubble) = loads
+                .fluid
+                .and_then(|f| f.bubble)
+                .filter(|b| b.segment == i)
+            {
+                // Lift −ρ_f V_b g at a point of the piece: force plus its lever-arm torque.
+                let lift = -bubble.displaced_mass_kg * loads.gravity_m_per_s2;
+                let arm0 = frame.start.orientation[i] * bubble.offset_m;
+                merit -= lift.dot(&dx0);
+                g.fixed_rows_mut::<3>(0).sub_assign(&lift);
+                add_rotated_vector_potential(
+                    &mut merit,
+                    &mut g,
+                    &mut h,
+                    &lift,
+                    &(q * bubble.offset_m),
+                    &arm0,
+                );
+            }
             if inertial {
                 let inv_dt2 = 1.0 / (dt_s * dt_s);
                 let dx = x - frame.predicted.position_m[i];
-                merit += 0.5 * seg.mass_kg * inv_dt2 * dx.norm_squared();
-                g.fixed_rows_mut::<3>(0)
-                    .add_assign(&(seg.mass_kg * inv_dt2 * dx));
-                h.fixed_view_mut::<3, 3>(0, 0)
-                    .add_assign(&(Matrix3::identity() * seg.mass_kg * inv_dt2));
+                let mass = frame
+                    .fluid
+                    .as_ref()
+                    .map_or(Matrix3::identity() * seg.mass_kg, |f| f.mass_world[i]);
+                let m_dx = mass * dx * inv_dt2;
+                merit += 0.5 * dx.dot(&m_dx);
+                g.fixed_rows_mut::<3>(0).add_assign(&m_dx);
+                h.fixed_view_mut::<3, 3>(0, 0).add_assign(&(mass * inv_dt2));
                 let psi = log(&(q * frame.predicted.orientation[i].inverse()));
-                add_rotational_quadratic(
-                    &mut merit,
-                    &mut g,
-                    &mut h,
-                    &psi,
-                    &(frame.inertia_world[i] * inv_dt2),
-                );
-                let c = &frame.drag_linear[i];
-                merit += 0.5 / dt_s * dx0.dot(&(c * dx0));
-                g.fixed_rows_mut::<3>(0).add_assign(&(c * dx0 / dt_s));
-                h.fixed_view_mut::<3, 3>(0, 0).add_assign(&(c / dt_s));
-                let chi = log(&(q * frame.start.orientation[i].inverse()));
-                add_rotational_quadratic(
-                    &mut merit,
-                    &mut g,
-                    &mut h,
-                    &chi,
-                    &(frame.drag_angular[i] / dt_s),
-                );
+                let k = frame.inertia_world[i] * inv_dt2;
+                add_rotation_term(&mut merit, &mut g, &mut h, &psi, quadratic(&k, &psi));
+                if let (Some(ff), Some(fluid)) = (&frame.fluid, loads.fluid) {
+                    let r0 = &ff.start_rotation[i];
+                    let drag = &fluid.pieces[i].drag;
+                    let (value, grad, hess) = dissipation(
+                        r0,
+                        &dx0,
+                        dt_s,
+                        &drag.linear_n_s_per_m,
+                        &drag.quadratic_n_s2_per_m2,
+                    );
+                    merit += value;
+                    g.fixed_rows_mut::<3>(0).add_assign(&grad);
+                    h.fixed_view_mut::<3, 3>(0, 0).add_assign(&hess);
+                    let chi = log(&(q * frame.start.orientation[i].inverse()));
+                    let term = dissipation(
+                        r0,
+                        &chi,
+                        dt_s,
+                        &drag.angular_linear_n_m_s,
+                        &drag.angular_quadratic_n_m_s2,
+                    );
+                    add_rotation_term(&mut merit, &mut g, &mut h, &chi, term);
+                }
             }
             if derivatives {
                 self.grad[i] += g;
@@ -418,22 +460,73 @@ impl Stepper {
     }
 }
 
-/// Add ½ ψᵀ K ψ with ψ = log(R R_refᵀ) to Φ, its exact gradient J_l⁻ᵀ(ψ) K ψ, and the
-/// Gauss–Newton Hessian J_l⁻ᵀ K J_l⁻¹.
-fn add_rotational_quadratic(
+/// A term of Φ in ψ = log(R R_refᵀ): (value, gradient in ψ, Hessian in ψ).
+type RotationTerm = (f64, Vector3<f64>, Matrix3<f64>);
+
+/// ½ ψᵀ K ψ.
+fn quadratic(k: &Matrix3<f64>, psi: &Vector3<f64>) -> RotationTerm {
+    let k_psi = k * psi;
+    (0.5 * psi.dot(&k_psi), k_psi, *k)
+}
+
+/// Add a term of ψ = log(R R_refᵀ) to Φ: its exact gradient J_l⁻ᵀ(ψ) ∂ψ and the
+/// Gauss–Newton Hessian J_l⁻ᵀ ∂²ψ J_l⁻¹ in the world rotation increment.
+fn add_rotation_term(
     merit: &mut f64,
     g: &mut Vector6<f64>,
     h: &mut Matrix6<f64>,
     psi: &Vector3<f64>,
-    k: &Matrix3<f64>,
+    (value, grad, hess): RotationTerm,
 ) {
-    let k_psi = k * psi;
-    *merit += 0.5 * psi.dot(&k_psi);
+    *merit += value;
     let jl_inv = left_jacobian_inverse(psi);
     g.fixed_rows_mut::<3>(3)
-        .add_assign(&(jl_inv.transpose() * k_psi));
+        .add_assign(&(jl_inv.transpose() * grad));
     h.fixed_view_mut::<3, 3>(3, 3)
-        .add_assign(&(jl_inv.transpose() * k * jl_inv));
+        .add_assign(&(jl_inv.transpose() * hess * jl_inv));
+}
+
+/// Add −a·(r − r₀) for a constant world vector `a` and a vector `r` turning with the
+/// piece (r₀ at the step start): magnetic −B·m, or a point force on a lever arm.
+fn add_rotated_vector_potential(
+    merit: &mut f64,
+    g: &mut Vector6<f64>,
+    h: &mut Matrix6<f64>,
+    a: &Vector3<f64>,
+    r: &Vector3<f64>,
+    r0: &Vector3<f64>,
+) {
+    *merit -= a.dot(&(r - r0));
+    g.fixed_rows_mut::<3>(3).sub_assign(&r.cross(a));
+    h.fixed_view_mut::<3, 3>(3, 3)
+        .sub_assign(&rotated_vector_hessian(a, r));
+}
+
+/// Drag dissipation over a step, dt Σ_k [½ c_k u_k² + ⅓ q_k |u_k|³] with u = R₀ᵀ d / dt
+/// (the step's mean velocity in the frozen piece frame), with its exact gradient
+/// R₀ (c u + q |u| u) and Hessian R₀ diag((c + 2 q |u|)/dt) R₀ᵀ in d.
+fn dissipation(
+    r0: &Matrix3<f64>,
+    d: &Vector3<f64>,
+    dt_s: f64,
+    c: &Vector3<f64>,
+    q: &Vector3<f64>,
+) -> (f64, Vector3<f64>, Matrix3<f64>) {
+    let u = r0.transpose() * d / dt_s;
+    let mut value = 0.0;
+    let mut force = Vector3::zeros();
+    let mut stiffness = Vector3::zeros();
+    for k in 0..3 {
+        let a = u[k].abs();
+        value += dt_s * (0.5 * c[k] + q[k] * a / 3.0) * u[k] * u[k];
+        force[k] = (c[k] + q[k] * a) * u[k];
+        stiffness[k] = (c[k] + 2.0 * q[k] * a) / dt_s;
+    }
+    (
+        value,
+        r0 * force,
+        r0 * Matrix3::from_diagonal(&stiffness) * r0.transpose(),
+    )
 }
 
 /// World frames of both sides of a joint.

@@ -1,13 +1,14 @@
 //! Pure physics of the reduced hydrogel model: no I/O, no clocks, SI units throughout.
 //!
 //! One file per physical stage, called by the stepper in `sim` in a fixed order:
-//! light → photochemistry → swelling → eigenstrain → elastic + magnetic → integrator.
+//! light → photochemistry → swelling → eigenstrain → elastic + magnetic + fluid → integrator.
 pub mod anisotropy;
 pub mod body;
 pub mod constants;
 pub mod eigenstrain;
 pub mod elastic;
 pub mod field;
+pub mod fluid;
 pub mod integrator;
 pub mod layers;
 pub mod light;

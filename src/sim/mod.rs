@@ -159,7 +159,7 @@ impl Simulation {
         let loads = Loads {
             field_t: self.field.at(t_end),
             gravity_m_per_s2: self.gravity_m_per_s2,
-            drag: &[],
+            fluid: None,
         };
         let stats = self.stepper.step(
             &self.body,

@@ -95,7 +95,7 @@ impl Cantilever {
         let loads = Loads {
             field_t,
             gravity_m_per_s2: Vector3::zeros(),
-            drag: &[],
+            fluid: None,
         };
         let settings = NewtonSettings {
             tolerance: 1e-12,
