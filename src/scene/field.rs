@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Deserializer, Serialize};
 
-use super::tagged::{self, Tagged};
+use super::tagged::{self, NoFields, Tagged};
 use super::validate::{Checker, Range, Vector, dot, norm, normalised};
 
 /// Field amplitude, T.
@@ -53,11 +53,6 @@ pub struct Program {
     #[serde(default)]
     pub repeat: bool,
 }
-
-/// `kind: off` takes no other keys.
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct NoFields {}
 
 impl Tagged for FieldSpec {
     const EXPECTING: &'static str = "a magnetic field";

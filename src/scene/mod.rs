@@ -8,6 +8,7 @@
 
 mod error;
 mod field;
+mod fluid;
 mod hints;
 mod light;
 mod material;
@@ -22,6 +23,7 @@ use serde::{Deserialize, Serialize};
 
 pub use error::{SceneError, Violation};
 pub use field::{Constant, FieldSpec, Oscillating, Plane, Program, ProgramStep, Rotating, Sense};
+pub use fluid::{BubbleSpec, CustomMedium, M3_PER_MICROLITRE, MediumSpec};
 pub use light::{Light, Spot, W_PER_M2_PER_MW_PER_CM2};
 pub use material::MaterialSpec;
 pub use robot::{Clamp, Robot, Strip, Walker};
@@ -74,12 +76,19 @@ pub struct Scene {
 pub struct Environment {
     /// Gravitational acceleration, m/s², |g| <= 100; default (0, 0, −9.80665).
     pub gravity_m_per_s2: [f64; 3],
+    /// Surrounding fluid; default none (dry).
+    pub medium: MediumSpec,
+    /// A bubble on the robot (needs a medium); default none.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub bubble: Option<BubbleSpec>,
 }
 
 impl Default for Environment {
     fn default() -> Self {
         Environment {
             gravity_m_per_s2: [0.0, 0.0, -STANDARD_GRAVITY_M_PER_S2],
+            medium: MediumSpec::None,
+            bubble: None,
         }
     }
 }
@@ -96,6 +105,8 @@ pub struct Models {
     pub magnetics: Switch,
     /// Weight of the body.
     pub gravity: Switch,
+    /// Drag, added mass and buoyancy of the surrounding fluid.
+    pub fluid: Switch,
 }
 
 /// Whether a sub-model runs.
@@ -167,6 +178,13 @@ impl Scene {
         c.within("environment", |c| {
             let g = &self.environment.gravity_m_per_s2;
             c.magnitude("gravity_m_per_s2", g, MAX_GRAVITY_M_PER_S2, "m/s²");
+            let medium = &self.environment.medium;
+            c.within("medium", |c| medium.check(c));
+            if let Some(bubble) = &self.environment.bubble {
+                let pieces = Some(self.robot.piece_count()).filter(|n| *n > 0);
+                let wet = *medium != MediumSpec::None;
+                c.within("bubble", |c| bubble.check(c, pieces, wet));
+            }
         });
         let thickness_m = thickness_ok.then(|| self.robot.thickness_m());
         c.within("solver", |c| self.solver.check(c, thickness_m));

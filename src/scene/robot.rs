@@ -121,6 +121,14 @@ impl Robot {
         }
     }
 
+    /// Number of rigid pieces of the body (a walker's hub counts as one).
+    pub fn piece_count(&self) -> u32 {
+        match self {
+            Robot::Strip(s) => s.segments,
+            Robot::Walker(w) => w.segments_per_limb.saturating_mul(4).saturating_add(1),
+        }
+    }
+
     /// Check every value; returns whether the thickness is valid (other checks use it).
     pub(crate) fn check(&self, c: &mut Checker) -> bool {
         match self {

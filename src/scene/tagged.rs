@@ -12,6 +12,11 @@ use serde::de::value::{MapAccessDeserializer, StrDeserializer};
 use serde::de::{self, DeserializeSeed, Deserializer, MapAccess, Visitor};
 use serde_norway::Value;
 
+/// A variant that takes no keys besides `kind` (e.g. `kind: off`).
+#[derive(serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct NoFields {}
+
 /// The tag key.
 const TAG: &str = "kind";
 

@@ -2,9 +2,10 @@
 
 use crate::model::body::{Attachment, Body, Placement, Sheet, WalkerGeometry};
 use crate::model::field::FieldProgram;
+use crate::model::fluid::{Bubble, FluidLoads};
 use crate::model::light::{LightSource, Spot};
 use crate::model::material::Material;
-use crate::scene::{Clamp, FieldSpec, Light, Robot};
+use crate::scene::{Clamp, Environment, FieldSpec, Light, M3_PER_MICROLITRE, Robot};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 
 /// Body and its initial flat placement in the world.
@@ -122,4 +123,29 @@ pub fn field_program(spec: &FieldSpec) -> FieldProgram {
             repeat: p.repeat,
         },
     }
+}
+
+/// Fluid loads of the scene's medium and bubble for `body` at the piece lengths
+/// `length_m` (m), or `None` when dry.
+pub fn fluid_loads(
+    environment: &Environment,
+    robot: &Robot,
+    body: &Body,
+    length_m: &[f64],
+) -> Option<FluidLoads> {
+    let medium = environment.medium.resolve()?;
+    let bubble = environment.bubble.as_ref().map(|b| {
+        let centre = match robot {
+            Robot::Strip(s) => s.segments / 2,
+            Robot::Walker(_) => 0,
+        };
+        let top = [0.0, 0.0, 0.5 * robot.thickness_m()];
+        Bubble::new(
+            &medium,
+            b.volume_ul * M3_PER_MICROLITRE,
+            b.segment.unwrap_or(centre) as usize,
+            Vector3::from(b.offset_m.unwrap_or(top)),
+        )
+    });
+    Some(FluidLoads::new(medium, bubble, body, length_m))
 }

@@ -9,6 +9,7 @@ pub mod submodels;
 use crate::model::body::Body;
 use crate::model::eigenstrain::RestShapeState;
 use crate::model::field::FieldProgram;
+use crate::model::fluid::FluidLoads;
 use crate::model::integrator::{
     BodyState, Configuration, Dynamics, Loads, Mechanics, NewtonSettings, StepStats, Stepper,
 };
@@ -81,6 +82,7 @@ pub struct Simulation {
     flat_rest: Vec<RestShapeState>,
     lights: Vec<LightSource>,
     field: FieldProgram,
+    fluid: Option<FluidLoads>,
     gravity_m_per_s2: Vector3<f64>,
     dt_s: f64,
     newton: NewtonSettings,
@@ -113,6 +115,11 @@ impl Simulation {
             )
         });
         let mech = Mechanics::new(&body, &flat_rest);
+        let fluid = submodels
+            .fluid
+            .active
+            .then(|| build::fluid_loads(&scene.environment, &scene.robot, &body, &mech.length_m))
+            .flatten();
         let stepper = Stepper::new(&body);
         let gravity_m_per_s2 = if submodels.gravity.active {
             Vector3::from(scene.environment.gravity_m_per_s2)
@@ -135,6 +142,7 @@ impl Simulation {
             } else {
                 FieldProgram::Off
             },
+            fluid,
             gravity_m_per_s2,
             dt_s: scene.solver.dt_s,
             newton: NewtonSettings {
@@ -154,12 +162,15 @@ impl Simulation {
             && chem.advance_if_due(self.time_s, &self.lights, &self.state.config)
         {
             self.mech = Mechanics::new(&self.body, chem.rest());
+            if let Some(fluid) = &mut self.fluid {
+                fluid.set_lengths(&self.body, &self.mech.length_m);
+            }
         }
         let t_end = self.time_s + self.dt_s;
         let loads = Loads {
             field_t: self.field.at(t_end),
             gravity_m_per_s2: self.gravity_m_per_s2,
-            fluid: None,
+            fluid: self.fluid.as_ref(),
         };
         let stats = self.stepper.step(
             &self.body,

@@ -1,6 +1,6 @@
 //! Which sub-models a scene runs, and why (DESIGN §5: model only what a scene needs).
 
-use crate::scene::{Scene, Switch};
+use crate::scene::{MediumSpec, Scene, Switch};
 use serde::Serialize;
 use std::fmt;
 
@@ -26,6 +26,8 @@ pub struct SubModels {
     pub magnetics: Decision,
     /// Gravity.
     pub gravity: Decision,
+    /// Fluid drag, added mass and buoyancy (DESIGN §4.6).
+    pub fluid: Decision,
 }
 
 /// A contradictory choice of sub-models.
@@ -116,21 +118,43 @@ impl SubModels {
             format!("gravity {:?} m/s²", g),
             "environment.gravity_m_per_s2 is zero",
         );
+        let medium = scene.environment.medium.resolve();
+        let fluid = decide(
+            "fluid",
+            scene.models.fluid,
+            medium.is_some(),
+            medium.map_or_else(String::new, |m| {
+                format!(
+                    "environment.medium is {}: drag, added mass, buoyancy",
+                    m.name
+                )
+            }),
+            "environment.medium is none (dry)",
+        );
+        if fluid.active && scene.environment.medium == MediumSpec::None {
+            return Err(Conflict(
+                "models.fluid = on needs a fluid: set environment.medium.kind to water or \
+                 custom"
+                    .into(),
+            ));
+        }
         Ok(SubModels {
             photochemistry,
             swelling,
             magnetics,
             gravity,
+            fluid,
         })
     }
 
     /// All decisions in a fixed order.
-    pub fn all(&self) -> [&Decision; 4] {
+    pub fn all(&self) -> [&Decision; 5] {
         [
             &self.photochemistry,
             &self.swelling,
             &self.magnetics,
             &self.gravity,
+            &self.fluid,
         ]
     }
 }
