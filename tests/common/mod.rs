@@ -54,12 +54,17 @@ pub const THICKNESS_M: f64 = 0.0005;
 
 impl Cantilever {
     pub fn new(segments: usize) -> Self {
+        Self::with_size(segments, LENGTH_M, WIDTH_M)
+    }
+
+    /// An sp1 cantilever of the given length and width (m), 0.5 mm thick.
+    pub fn with_size(segments: usize, length_m: f64, width_m: f64) -> Self {
         let material = Material::sp1();
         let sheet = Sheet {
             thickness_m: THICKNESS_M,
             wire_angle_rad: 0.0,
         };
-        let body = Body::strip(&material, sheet, LENGTH_M, WIDTH_M, segments, true);
+        let body = Body::strip(&material, sheet, length_m, width_m, segments, true);
         let rest = vec![RestShapeState::flat(); segments];
         let mech = Mechanics::new(&body, &rest);
         let placement = body.strip_placement();
@@ -73,7 +78,7 @@ impl Cantilever {
             mech,
             state,
             stepper,
-            length_m: LENGTH_M,
+            length_m,
         }
     }
 
