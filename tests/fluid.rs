@@ -226,6 +226,59 @@ fn leg_first_mode_in_water_matches_beam_theory_with_added_mass_and_drag() {
 }
 
 #[test]
+fn half_microlitre_bubble_lifts_the_plate_at_its_terminal_velocity() {
+    let scene = Scene::from_yaml_str(&plate_scene(
+        "{medium: {kind: water}, bubble: {volume_ul: 0.5}}",
+    ))
+    .unwrap();
+    let mut sim = Simulation::from_scene(&scene).unwrap();
+    let seg = &sim.body().segments[0];
+    let (l, b, h) = (sim.mechanics().length_m[0], seg.width_m, seg.thickness_m);
+    let water = Medium::water_20c();
+    let piece = PieceFluid::plate(&water, l, b, h);
+    let g = -scene.environment.gravity_m_per_s2[2];
+    // Lift ρ_f V_b g (4.894 µN, thesis §5.4 "≈ 5 µN") minus the net weight.
+    let up = water.density_kg_per_m3 * (0.5e-9 + l * b * h) * g - seg.mass_kg * g;
+    let (c, q) = (
+        piece.drag.linear_n_s_per_m.z,
+        piece.drag.quadratic_n_s2_per_m2.z,
+    );
+    let terminal = (-c + (c * c + 4.0 * q * up).sqrt()) / (2.0 * q);
+    let dt = sim.dt_s();
+    let mut z = sim.configuration().position_m[0].z;
+    let mut speed = 0.0;
+    while sim.time_s() < scene.duration_s - 0.5 * dt {
+        sim.step().unwrap();
+        let now = sim.configuration().position_m[0].z;
+        speed = (now - z) / dt;
+        z = now;
+    }
+    let tilt = sim.configuration().orientation[0].angle();
+    eprintln!("rising at {speed:.6e} m/s, expected {terminal:.6e} m/s, tilt {tilt:.1e} rad");
+    // As for settling: transient e^{-30}, Newton tolerance ≈ 1e-6 relative.
+    assert!((speed / terminal - 1.0).abs() < 1e-6);
+    // The bubble sits on the top face centre: its lift passes through the centre.
+    assert!(tilt < 1e-12);
+}
+
+#[test]
+fn bubble_at_an_edge_turns_the_plate_until_the_bubble_is_on_top() {
+    // A viscous medium (50 mPa·s) makes the turn overdamped: lever stiffness
+    // 4.9 µN × 2.5 mm against the pitch drag c_z ℓ²/12 and added inertia m_a ℓ²/12
+    // gives a slow rate ≈ 3/s, so 10 s leave e^{-30} of the initial π/2.
+    let env = "{medium: {kind: custom, density_kg_per_m3: 998.21, viscosity_pa_s: 0.05}, \
+               bubble: {volume_ul: 0.5, segment: 0, offset_m: [0.0025, 0, 0]}}";
+    let scene = Scene::from_yaml_str(&plate_scene(env)).unwrap();
+    let mut sim = Simulation::from_scene(&scene).unwrap();
+    sim.run_until(scene.duration_s, |_| {}).unwrap();
+    let axis = sim.configuration().orientation[0] * Vector3::x();
+    let from_vertical = axis.xy().norm().atan2(axis.z);
+    eprintln!("plate axis {axis:?}, {from_vertical:.1e} rad from vertical");
+    // The lift −ρ_f V_b g acts at the +x end: the stable state has that end straight up.
+    assert!(from_vertical < 1e-6);
+}
+
+#[test]
 fn negative_custom_density_is_rejected_with_key_and_range() {
     let text =
         plate_scene("{medium: {kind: custom, density_kg_per_m3: -1, viscosity_pa_s: 0.001}}");

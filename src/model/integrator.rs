@@ -5,8 +5,9 @@
 //! q̂ = qₙ ⊕ dt·vₙ, whose stationarity is M(vₙ₊₁ − vₙ)/dt = f(qₙ₊₁) − ∂D/∂v(vₙ₊₁):
 //! backward Euler, unconditionally stable and dissipative. D is the convex dissipation
 //! potential of the joint (Kelvin–Voigt) dampers and of the fluid drag; M includes the
-//! fluid's added mass, frozen in the world frame at the step start ([`super::fluid`]). Rotations use world increments and
-//! the exact log-map gradient; gyroscopic torques of the thin segments are neglected.
+//! fluid's added mass, frozen in the world frame at the step start ([`super::fluid`]).
+//! Rotations use world increments and the exact log-map gradient; gyroscopic torques of
+//! the thin segments are neglected.
 //! The Newton matrix is block-tree structured and solved in O(N) ([`BlockTree`]);
 //! indefinite matrices (buckling, antiparallel fields) get a Levenberg–Marquardt shift
 //! and every step is globalised by an Armijo line search on Φ.
@@ -340,7 +341,7 @@ impl Stepper {
             let mut h = Matrix6::zeros();
             // Potentials linear in the pose are measured from the step start (rounding).
             let dx0 = x - frame.start.position_m[i];
-            // Net weight (m − ρ_f V) g: buoyancy acts on the body's own mass only.
+            // Net weight (m − ρ_f V) g: buoyancy included, the added mass is not weighed.
             let displaced = loads.fluid.map_or(0.0, |f| f.pieces[i].displaced_mass_kg);
             let weight = (seg.mass_kg - displaced) * loads.gravity_m_per_s2;
             merit -= weight.dot(&dx0);
@@ -584,3 +585,33 @@ fn apply(
 }
 
 use std::ops::{AddAssign, SubAssign};
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn drag_dissipation_derivatives_match_finite_differences() {
+        let r0 = exp(&Vector3::new(0.4, -0.7, 1.1))
+            .to_rotation_matrix()
+            .into_inner();
+        let (c, q, dt) = (
+            Vector3::new(1.0, 2.0, 3.0),
+            Vector3::new(50.0, 0.0, 80.0),
+            0.01,
+        );
+        // Mixed signs, so every axis and both branches of |u| are exercised.
+        let d = r0 * Vector3::new(2e-3, -1e-3, 3e-3);
+        let (_, grad, hess) = dissipation(&r0, &d, dt, &c, &q);
+        let eps = 1e-8;
+        for k in 0..3 {
+            let e = Vector3::ith(k, eps);
+            let (fp, gp, _) = dissipation(&r0, &(d + e), dt, &c, &q);
+            let (fm, gm, _) = dissipation(&r0, &(d - e), dt, &c, &q);
+            // Central differences: O(eps²) truncation against values of order 1e-3.
+            assert!(((fp - fm) / (2.0 * eps) - grad[k]).abs() < 1e-9 * grad.norm());
+            let column = (gp - gm) / (2.0 * eps);
+            assert!((column - hess.column(k)).norm() < 1e-7 * hess.norm());
+        }
+    }
+}
