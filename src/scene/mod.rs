@@ -59,7 +59,7 @@ pub struct Scene {
     /// Applied magnetic field; default off.
     #[serde(default)]
     pub field: FieldSpec,
-    /// Surroundings; default standard gravity.
+    /// Surroundings; default standard gravity, no fluid.
     #[serde(default)]
     pub environment: Environment,
     /// Numerical settings; defaults in [`Solver::default`].
