@@ -8,6 +8,7 @@
 
 mod error;
 mod field;
+mod fluid;
 mod hints;
 mod initial;
 mod light;
@@ -24,6 +25,7 @@ use serde::{Deserialize, Serialize};
 
 pub use error::{SceneError, Violation};
 pub use field::{Constant, FieldSpec, Oscillating, Plane, Program, ProgramStep, Rotating, Sense};
+pub use fluid::{BubbleSpec, CustomMedium, M3_PER_MICROLITRE, MediumSpec};
 pub use initial::Initial;
 pub use light::{Light, Spot, W_PER_M2_PER_MW_PER_CM2};
 pub use material::MaterialSpec;
@@ -61,7 +63,7 @@ pub struct Scene {
     /// Applied magnetic field; default off.
     #[serde(default)]
     pub field: FieldSpec,
-    /// Surroundings; default standard gravity.
+    /// Surroundings; default standard gravity, no fluid.
     #[serde(default)]
     pub environment: Environment,
     /// Start state; default flat and dark.
@@ -87,6 +89,11 @@ pub struct Environment {
     /// Box obstacles; default none.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub obstacles: Vec<BoxObstacle>,
+    /// Surrounding fluid; default none (dry).
+    pub medium: MediumSpec,
+    /// A bubble on the robot (needs a medium); default none.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub bubble: Option<BubbleSpec>,
 }
 
 impl Default for Environment {
@@ -95,6 +102,8 @@ impl Default for Environment {
             gravity_m_per_s2: [0.0, 0.0, -STANDARD_GRAVITY_M_PER_S2],
             floor: None,
             obstacles: Vec::new(),
+            medium: MediumSpec::None,
+            bubble: None,
         }
     }
 }
@@ -122,6 +131,8 @@ pub struct Models {
     pub contact: Switch,
     /// Contact between non-neighbouring pieces of the body (curling).
     pub self_contact: Switch,
+    /// Drag, added mass and buoyancy of the surrounding fluid.
+    pub fluid: Switch,
 }
 
 /// Whether a sub-model runs.
@@ -198,6 +209,13 @@ impl Scene {
             }
             for (i, obstacle) in self.environment.obstacles.iter().enumerate() {
                 c.within(format!("obstacles[{i}]"), |c| obstacle.check(c));
+            }
+            let medium = &self.environment.medium;
+            c.within("medium", |c| medium.check(c));
+            if let Some(bubble) = &self.environment.bubble {
+                let pieces = Some(self.robot.piece_count()).filter(|n| *n > 0);
+                let wet = *medium != MediumSpec::None;
+                c.within("bubble", |c| bubble.check(c, pieces, wet));
             }
         });
         c.within("initial", |c| self.initial.check(c));

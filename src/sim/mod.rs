@@ -11,6 +11,7 @@ use crate::model::collision::{CollisionSettings, CollisionWorld};
 use crate::model::contact::{ContactLaw, ContactPoint};
 use crate::model::eigenstrain::RestShapeState;
 use crate::model::field::FieldProgram;
+use crate::model::fluid::FluidLoads;
 use crate::model::integrator::{
     BodyState, Configuration, ContactLoads, Dynamics, Loads, Mechanics, NewtonSettings, StepStats,
     Stepper,
@@ -84,6 +85,7 @@ pub struct Simulation {
     flat_rest: Vec<RestShapeState>,
     lights: Vec<LightSource>,
     field: FieldProgram,
+    fluid: Option<FluidLoads>,
     gravity_m_per_s2: Vector3<f64>,
     collision: Option<CollisionWorld>,
     contacts: Vec<ContactPoint>,
@@ -133,6 +135,11 @@ impl Simulation {
             .map_or(flat_rest.clone(), |c| c.rest().to_vec());
         let placement = build::place(&scene.robot, &mut body, &rest, floor);
         let mech = Mechanics::new(&body, &rest);
+        let fluid = submodels
+            .fluid
+            .active
+            .then(|| build::fluid_loads(&scene.environment, &scene.robot, &body, &mech.length_m))
+            .flatten();
         let stepper = Stepper::new(&body);
         let gravity_m_per_s2 = if submodels.gravity.active {
             Vector3::from(scene.environment.gravity_m_per_s2)
@@ -174,6 +181,7 @@ impl Simulation {
             } else {
                 FieldProgram::Off
             },
+            fluid,
             gravity_m_per_s2,
             dt_s: scene.solver.dt_s,
             newton: NewtonSettings {
@@ -193,6 +201,9 @@ impl Simulation {
             && chem.advance_if_due(self.time_s, &self.lights, &self.state.config)
         {
             self.mech = Mechanics::new(&self.body, chem.rest());
+            if let Some(fluid) = &mut self.fluid {
+                fluid.set_lengths(&self.body, &self.mech.length_m);
+            }
         }
         if let Some(world) = &mut self.collision {
             world.detect(
@@ -207,11 +218,11 @@ impl Simulation {
         let loads = Loads {
             field_t: self.field.at(t_end),
             gravity_m_per_s2: self.gravity_m_per_s2,
-            drag: &[],
             contact: self.collision.is_some().then_some(ContactLoads {
                 points: &self.contacts,
                 law: self.contact_law,
             }),
+            fluid: self.fluid.as_ref(),
         };
         let stats = self.stepper.step(
             &self.body,

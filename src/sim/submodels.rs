@@ -1,6 +1,6 @@
 //! Which sub-models a scene runs, and why (DESIGN §5: model only what a scene needs).
 
-use crate::scene::{Scene, Switch};
+use crate::scene::{MediumSpec, Scene, Switch};
 use serde::Serialize;
 use std::fmt;
 
@@ -30,6 +30,8 @@ pub struct SubModels {
     pub contact: Decision,
     /// Contact between non-neighbouring pieces of the body.
     pub self_contact: Decision,
+    /// Fluid drag, added mass and buoyancy (DESIGN §4.6).
+    pub fluid: Decision,
 }
 
 /// A contradictory choice of sub-models.
@@ -143,6 +145,26 @@ impl SubModels {
             "light can curl the body onto itself".into(),
             "no light: the body cannot curl onto itself",
         );
+        let medium = scene.environment.medium.resolve();
+        let fluid = decide(
+            "fluid",
+            scene.models.fluid,
+            medium.is_some(),
+            medium.map_or_else(String::new, |m| {
+                format!(
+                    "environment.medium is {}: drag, added mass, buoyancy",
+                    m.name
+                )
+            }),
+            "environment.medium is none (dry)",
+        );
+        if fluid.active && scene.environment.medium == MediumSpec::None {
+            return Err(Conflict(
+                "models.fluid = on needs a fluid: set environment.medium.kind to water or \
+                 custom"
+                    .into(),
+            ));
+        }
         Ok(SubModels {
             photochemistry,
             swelling,
@@ -150,6 +172,7 @@ impl SubModels {
             gravity,
             contact,
             self_contact,
+            fluid,
         })
     }
 
@@ -159,7 +182,7 @@ impl SubModels {
     }
 
     /// All decisions in a fixed order.
-    pub fn all(&self) -> [&Decision; 6] {
+    pub fn all(&self) -> [&Decision; 7] {
         [
             &self.photochemistry,
             &self.swelling,
@@ -167,6 +190,7 @@ impl SubModels {
             &self.gravity,
             &self.contact,
             &self.self_contact,
+            &self.fluid,
         ]
     }
 }
