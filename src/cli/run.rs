@@ -135,6 +135,11 @@ fn print_summary(s: &Summary) {
     );
     println!("centroid        {}", mm(f.centroid_m));
     println!("heading         {:.2} deg", f.heading_rad.to_degrees());
+    println!(
+        "travelled       {:.3} mm (path {:.3} mm)",
+        1e3 * f.travelled_m,
+        1e3 * f.path_length_m
+    );
     println!("leg span        {:.3} mm", 1e3 * f.leg_span_m);
     if let Some(arm) = f.arm_span_m {
         println!("arm span        {:.3} mm", 1e3 * arm);

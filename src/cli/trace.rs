@@ -6,7 +6,8 @@ use std::io::{BufWriter, Write};
 use std::path::Path;
 
 const HEADER: &str = "time_s,centroid_x_m,centroid_y_m,centroid_z_m,heading_rad,\
-                      leg_span_m,arm_span_m,field_x_t,field_y_t,field_z_t,mean_sp_fraction";
+                      leg_span_m,arm_span_m,travelled_m,path_length_m,field_x_t,field_y_t,field_z_t,\
+                      mean_sp_fraction";
 
 /// A CSV writer that keeps one row per `interval_s` of sim time.
 pub struct Trace {
@@ -46,7 +47,7 @@ impl Trace {
         let b = o.field_t;
         writeln!(
             self.out,
-            "{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{}",
             o.time_s,
             c[0],
             c[1],
@@ -54,6 +55,8 @@ impl Trace {
             o.heading_rad,
             o.leg_span_m,
             o.arm_span_m.map_or(String::new(), |a| a.to_string()),
+            o.travelled_m,
+            o.path_length_m,
             b[0],
             b[1],
             b[2],

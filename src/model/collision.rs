@@ -10,6 +10,7 @@
 use super::body::Body;
 use super::contact::{ContactLaw, ContactPoint, Partner};
 use super::integrator::Configuration;
+use super::squeeze_film::face_damping_n_s_per_m;
 use nalgebra::{UnitQuaternion, Vector3};
 use rapier3d_f64::glamx::{DQuat, DVec3};
 use rapier3d_f64::prelude::{
@@ -309,9 +310,26 @@ impl CollisionWorld {
                         normal: normal.normalize(),
                         friction,
                         lagged_normal_force_n: 0.0,
+                        squeeze_n_s_per_m: 0.0,
                     };
                     let gap = point.gap_m(&config.position_m, &config.orientation);
                     point.lagged_normal_force_n = law.stiffness_n_per_m * (-gap).max(0.0);
+                    if let Some(mu) = law.film_viscosity_pa_s {
+                        let seg = &body.segments[piece];
+                        // The film under a face tilted to the solid is a wedge: take its
+                        // mean thickness, the gap at the face centre (the centre's height
+                        // along the normal less the half-thickness), not the corner's.
+                        let partner_world = point.partner_world_m(config);
+                        let face_normal = config.orientation[piece] * Vector3::z();
+                        let film = point
+                            .normal
+                            .dot(&(config.position_m[piece] - partner_world))
+                            - 0.5 * seg.thickness_m * point.normal.dot(&face_normal).abs();
+                        // Each of a face's (up to four) corner contacts carries a quarter
+                        // of its film.
+                        point.squeeze_n_s_per_m =
+                            0.25 * face_damping_n_s_per_m(mu, lengths_m[piece], seg.width_m, film);
+                    }
                     out.push(point);
                 }
             }

@@ -25,6 +25,8 @@ pub struct ContactLaw {
     pub stiffness_n_per_m: f64,
     /// Slip speed below which friction acts as a stiff viscous stick, m/s.
     pub slip_speed_m_per_s: f64,
+    /// Viscosity of the liquid film between gel and solid, Pa·s; `None` when dry.
+    pub film_viscosity_pa_s: Option<f64>,
 }
 
 /// Where the partner point of a contact lives.
@@ -56,6 +58,9 @@ pub struct ContactPoint {
     pub friction: f64,
     /// Normal force at the step start, N (≥ 0; lags the friction bound by one step).
     pub lagged_normal_force_n: f64,
+    /// Squeeze-film damping of the normal gap rate at this point, N·s/m (0 when dry;
+    /// frozen at the step start, [`super::squeeze_film`]).
+    pub squeeze_n_s_per_m: f64,
 }
 
 /// Energy and per-piece derivatives of one contact at a trial pose.
@@ -94,6 +99,16 @@ fn point_jacobian(arm: &Vector3<f64>) -> nalgebra::Matrix3x6<f64> {
 }
 
 impl ContactPoint {
+    /// World position of the partner point in `config`, m.
+    pub fn partner_world_m(&self, config: &super::integrator::Configuration) -> Vector3<f64> {
+        match self.partner {
+            Partner::Fixed(p) => p,
+            Partner::Piece { index, local_m } => {
+                world_point(&config.position_m, &config.orientation, index, &local_m).0
+            }
+        }
+    }
+
     /// Normal gap at a pose, m (negative when interpenetrating).
     pub fn gap_m(&self, position_m: &[Vector3<f64>], orientation: &[UnitQuaternion<f64>]) -> f64 {
         let (a, _) = world_point(position_m, orientation, self.piece, &self.local_m);
@@ -150,6 +165,15 @@ impl ContactPoint {
             energy += 0.5 * k * gap * gap;
             force_grad += k * gap * n;
             hess += k * n * n.transpose();
+        }
+        if self.squeeze_n_s_per_m > 0.0 {
+            // Dissipation ½ c (Δg)²/dt of the gap change over the step: the film force
+            // −c ġ, implicit.
+            let opening = n.dot(&((a - a0) - (b - b0)));
+            let c = self.squeeze_n_s_per_m / dt_s;
+            energy += 0.5 * c * opening * opening;
+            force_grad += c * opening * n;
+            hess += c * n * n.transpose();
         }
         let bound = self.friction * self.lagged_normal_force_n;
         if bound > 0.0 {
@@ -211,6 +235,7 @@ mod tests {
             normal: Vector3::z(),
             friction: 2.0,
             lagged_normal_force_n: 0.3,
+            squeeze_n_s_per_m: 0.02,
         }
     }
 
@@ -220,6 +245,7 @@ mod tests {
         let law = ContactLaw {
             stiffness_n_per_m: 50.0,
             slip_speed_m_per_s: 1e-3,
+            film_viscosity_pa_s: None,
         };
         let c = floor_contact(Vector3::new(0.002, -0.001, -0.0005));
         let start_x = vec![Vector3::new(0.0, 0.0, 0.0004)];
@@ -269,9 +295,11 @@ mod tests {
         let law = ContactLaw {
             stiffness_n_per_m: 50.0,
             slip_speed_m_per_s: 1e-3,
+            film_viscosity_pa_s: None,
         };
         let mut c = floor_contact(Vector3::zeros());
         c.lagged_normal_force_n = 0.0;
+        c.squeeze_n_s_per_m = 0.0;
         let x = vec![Vector3::new(0.1, 0.0, 1e-4)];
         let q = vec![UnitQuaternion::identity()];
         let t = c.evaluate(&law, &x, &q, &x, &q, 0.01, true);

@@ -78,7 +78,7 @@ pub struct Material {
 }
 
 /// Names of the shipped presets, as accepted by [`Material::preset`].
-pub const PRESET_NAMES: [&str; 3] = ["sp1", "sp2", "pa"];
+pub const PRESET_NAMES: [&str; 5] = ["sp1", "sp1_walker", "sp2", "sp2_walker", "pa"];
 
 impl Material {
     /// The table 2.1 gel (SP1 photoswitch, chapters 2 and 4).
@@ -150,11 +150,43 @@ impl Material {
         }
     }
 
+    /// The sp1 gel of the chapter-4 walkers with the magnetization calibrated to the
+    /// thesis's rocking gait (see `source`).
+    pub fn sp1_walker() -> Self {
+        Material {
+            name: "sp1_walker".into(),
+            source: "sp1 with M = 50 A/m: calibrated, not measured. At the 150 A/m of \
+                     0.5 wt% Ni fully remanent, the magnetic torque on the whole cross \
+                     (M·B·V) is about 5× the net-weight torque that holds it on its feet in \
+                     water: under 11.5–16 mT the lit cross flips onto its back instead of \
+                     rocking from foot to foot as in fig. 4.2C. The flip threshold of the \
+                     shipped cross at 16 mT lies between 60 and 75 A/m (0.3 and 0.7 Hz); \
+                     50 A/m is the round value below it (0.17 wt% Ni fully remanent, or \
+                     0.5 wt% partly remanent)"
+                .into(),
+            magnetization_a_per_m: 50.0,
+            ..Material::sp1()
+        }
+    }
+
+    /// The transient SP2 walker of ch. 4.6: sp2 with the walker magnetization of
+    /// [`Material::sp1_walker`] (same cross, same nanowires).
+    pub fn sp2_walker() -> Self {
+        Material {
+            name: "sp2_walker".into(),
+            source: "sp2 with the calibrated walker magnetization of sp1_walker".into(),
+            magnetization_a_per_m: Material::sp1_walker().magnetization_a_per_m,
+            ..Material::sp2()
+        }
+    }
+
     /// A shipped preset by name, or `None`.
     pub fn preset(name: &str) -> Option<Self> {
         match name {
             "sp1" => Some(Self::sp1()),
+            "sp1_walker" => Some(Self::sp1_walker()),
             "sp2" => Some(Self::sp2()),
+            "sp2_walker" => Some(Self::sp2_walker()),
             "pa" => Some(Self::pa()),
             _ => None,
         }

@@ -17,5 +17,6 @@ pub mod light;
 pub mod material;
 pub mod photochem;
 pub mod so3;
+pub mod squeeze_film;
 pub mod swelling;
 pub mod tree_solver;

@@ -22,7 +22,7 @@ use crate::model::material::Material;
 use crate::scene::Scene;
 use chemistry::Chemistry;
 use nalgebra::Vector3;
-use observation::{Observation, observe};
+use observation::{Observation, Odometry, centroid_m, observe};
 use serde::Serialize;
 use submodels::SubModels;
 
@@ -95,6 +95,7 @@ pub struct Simulation {
     submodels: SubModels,
     time_s: f64,
     health: SolverHealth,
+    odometry: Odometry,
 }
 
 impl Simulation {
@@ -162,13 +163,16 @@ impl Simulation {
             };
             CollisionWorld::new(&body, &config, &mech.length_m, &obstacles, &settings)
         });
+        let odometry = Odometry::new(centroid_m(&body, &config));
         Ok(Simulation {
+            odometry,
             state: BodyState::at_rest(config),
             collision,
             contacts: Vec::new(),
             contact_law: ContactLaw {
                 stiffness_n_per_m: scene.solver.contact_stiffness_n_per_m,
                 slip_speed_m_per_s: scene.solver.slip_speed_m_per_s,
+                film_viscosity_pa_s: fluid.as_ref().map(|f| f.medium.viscosity_pa_s),
             },
             mech,
             stepper,
@@ -237,6 +241,8 @@ impl Simulation {
         self.time_s = t_end;
         self.health.record(&stats);
         self.check_finite()?;
+        self.odometry
+            .update(centroid_m(&self.body, &self.state.config));
         Ok(stats)
     }
 
@@ -288,6 +294,7 @@ impl Simulation {
             &self.body,
             &self.mech,
             &self.state.config,
+            &self.odometry,
             self.time_s,
             self.field.at(self.time_s),
             sp,

@@ -17,6 +17,40 @@ pub struct LimbShape {
     pub bend_curvature_per_m: f64,
 }
 
+/// Pose of one rigid piece.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PieceState {
+    /// Centre, m.
+    pub position_m: [f64; 3],
+    /// Orientation as [x, y, z, w].
+    pub orientation_xyzw: [f64; 4],
+}
+
+/// How far the body has gone since t = 0.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Odometry {
+    start_m: Vector3<f64>,
+    last_m: Vector3<f64>,
+    path_length_m: f64,
+}
+
+impl Odometry {
+    /// Start at `centroid_m`.
+    pub fn new(centroid_m: Vector3<f64>) -> Self {
+        Odometry {
+            start_m: centroid_m,
+            last_m: centroid_m,
+            path_length_m: 0.0,
+        }
+    }
+
+    /// Account for the centroid's move to `centroid_m` (once per step).
+    pub fn update(&mut self, centroid_m: Vector3<f64>) {
+        self.path_length_m += (centroid_m - self.last_m).norm();
+        self.last_m = centroid_m;
+    }
+}
+
 /// The observable state at one instant.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Observation {
@@ -24,6 +58,12 @@ pub struct Observation {
     pub time_s: f64,
     /// Mass-weighted centroid, m.
     pub centroid_m: [f64; 3],
+    /// Centroid displacement since t = 0, m.
+    pub displacement_m: [f64; 3],
+    /// Distance travelled: centroid displacement since t = 0 in the world x–y plane, m.
+    pub travelled_m: f64,
+    /// Length of the centroid's path since t = 0 (includes rocking), m.
+    pub path_length_m: f64,
     /// Base orientation (hub, or the middle segment of a strip) as [x, y, z, w].
     pub orientation_xyzw: [f64; 4],
     /// Heading: yaw of the base x axis about world z, rad.
@@ -38,6 +78,17 @@ pub struct Observation {
     pub field_t: [f64; 3],
     /// Mean SP fraction over all photoactive segments.
     pub mean_sp_fraction: f64,
+    /// Pose of every piece (hub first for a walker, root to tip for a strip).
+    pub pieces: Vec<PieceState>,
+}
+
+/// Mass-weighted centroid of `body` in `config`, m.
+pub fn centroid_m(body: &Body, config: &Configuration) -> Vector3<f64> {
+    body.segments
+        .iter()
+        .zip(&config.position_m)
+        .fold(Vector3::zeros(), |acc, (s, x)| acc + s.mass_kg * x)
+        / body.mass_kg()
 }
 
 /// Measure `config` of `body`.
@@ -45,17 +96,13 @@ pub fn observe(
     body: &Body,
     mech: &Mechanics,
     config: &Configuration,
+    odometry: &Odometry,
     time_s: f64,
     field_t: Vector3<f64>,
     mean_sp_fraction: f64,
 ) -> Observation {
-    let total_mass = body.mass_kg();
-    let centroid = body
-        .segments
-        .iter()
-        .zip(&config.position_m)
-        .fold(Vector3::zeros(), |acc, (s, x)| acc + s.mass_kg * x)
-        / total_mass;
+    let centroid = centroid_m(body, config);
+    let displacement = centroid - odometry.start_m;
     let base = match body.limbs.as_slice() {
         [strip] => strip.segments[strip.segments.len() / 2],
         _ => 0,
@@ -108,6 +155,9 @@ pub fn observe(
     Observation {
         time_s,
         centroid_m: centroid.into(),
+        displacement_m: displacement.into(),
+        travelled_m: displacement.xy().norm(),
+        path_length_m: odometry.path_length_m,
         orientation_xyzw: [q.i, q.j, q.k, q.w],
         heading_rad: x_axis.y.atan2(x_axis.x),
         leg_span_m,
@@ -115,5 +165,14 @@ pub fn observe(
         limbs,
         field_t: field_t.into(),
         mean_sp_fraction,
+        pieces: config
+            .position_m
+            .iter()
+            .zip(&config.orientation)
+            .map(|(x, q)| PieceState {
+                position_m: (*x).into(),
+                orientation_xyzw: [q.i, q.j, q.k, q.w],
+            })
+            .collect(),
     }
 }
