@@ -3,8 +3,9 @@
 //!
 //! For a rectangular face L × W (W ≤ L) at gap h the film pressure solves
 //! ∇²p = 12 μ ḣ / h³ with p = 0 at the edges, and the force is
-//! F = β(W/L) μ L W³ ḣ / h³, with β(λ) = 1 − (192/π⁵) λ tanh(π/(2λ)) from the leading
-//! term of the series solution (β → 1 for a long strip, 0.42 for a square). It is what
+//! F = β(W/L) μ L W³ ḣ / h³, with β(λ) = 1 − (192/π⁵) λ Σ_{n odd} tanh(nπ/(2λ))/n⁵,
+//! the series solution of that Poisson problem (β → 1 for a long strip, 0.4217 for a
+//! square). It is what
 //! keeps a flat wet sheet on the floor (Stefan adhesion): lifting it needs water to flow
 //! into a micron gap, while an arch resting on its tips (edge contacts that pivot) feels
 //! almost nothing — the asymmetry behind the thesis's "flat sheet does not respond"
@@ -25,7 +26,15 @@ pub fn face_damping_n_s_per_m(viscosity_pa_s: f64, length_m: f64, width_m: f64, 
         (width_m, length_m)
     };
     let lambda = short / long;
-    let beta = 1.0 - 192.0 / PI.powi(5) * lambda * (PI / (2.0 * lambda)).tanh();
+    // Odd n up to 15: the truncated tail is below 1e-6 of β.
+    let series: f64 = (1..=15)
+        .step_by(2)
+        .map(|n| {
+            let n = f64::from(n);
+            (n * PI / (2.0 * lambda)).tanh() / n.powi(5)
+        })
+        .sum();
+    let beta = 1.0 - 192.0 / PI.powi(5) * lambda * series;
     let h = gap_m.max(MIN_FILM_M);
     beta * viscosity_pa_s * long * short.powi(3) / h.powi(3)
 }
@@ -34,14 +43,14 @@ pub fn face_damping_n_s_per_m(viscosity_pa_s: f64, length_m: f64, width_m: f64, 
 mod tests {
     use super::*;
 
-    /// The shape factor tends to 1 for a long strip and is 0.4217 for a square, the
-    /// tabulated value of the full series.
+    /// The shape factor tends to 1 for a long strip (as 1 − 0.63 W/L) and is 0.42173 for a
+    /// square, the value of the converged series.
     #[test]
     fn shape_factor_limits() {
         let strip = face_damping_n_s_per_m(1.0, 1e3, 1.0, 1.0);
         assert!((strip / 1e3 - 1.0).abs() < 1e-3);
         let square = face_damping_n_s_per_m(1.0, 1.0, 1.0, 1.0);
-        assert!((square - 0.4217).abs() < 2e-3, "{square}");
+        assert!((square - 0.42173).abs() < 1e-5, "{square}");
     }
 
     /// Damping grows as h⁻³ and saturates at the roughness.
