@@ -367,7 +367,7 @@ fn unknown_preset_lists_the_presets() {
     let msg = error(&edit("preset: sp1", "preset: sp9"));
     assert_eq!(
         msg,
-        "material.preset = \"sp9\": unknown preset; expected one of sp1, sp2, pa"
+        "material.preset = \"sp9\": unknown preset; expected one of sp1, sp1_walker, sp2, sp2_walker, pa"
     );
 }
 
