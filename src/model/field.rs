@@ -11,7 +11,7 @@ pub enum FieldProgram {
     Off,
     /// A fixed vector, T (also what a streamed "set vector" command holds).
     Constant(Vector3<f64>),
-    /// B = A (cos φ(t) u + sin φ(t) v), φ(t) = 2π f t + φ₀; `u`, `v` orthonormal, and the
+    /// B = offset + A (cos φ(t) u + sin φ(t) v), φ(t) = 2π f t + φ₀; `u`, `v` orthonormal, and the
     /// sense (u → v or v → u) is folded into `v`.
     Rotating {
         /// Amplitude, T.
@@ -24,6 +24,8 @@ pub enum FieldProgram {
         u: Vector3<f64>,
         /// Second in-plane axis (unit, ⟂ u); the field turns from u toward v.
         v: Vector3<f64>,
+        /// Constant bias, T.
+        offset_t: Vector3<f64>,
     },
     /// B = offset + A sin(2π f t + φ₀) axis.
     Oscillating {
@@ -61,9 +63,10 @@ impl FieldProgram {
                 phase_rad,
                 u,
                 v,
+                offset_t,
             } => {
                 let (s, c) = (TAU * frequency_hz * t_s + phase_rad).sin_cos();
-                *amplitude_t * (c * u + s * v)
+                offset_t + *amplitude_t * (c * u + s * v)
             }
             FieldProgram::Oscillating {
                 amplitude_t,
@@ -95,7 +98,11 @@ impl FieldProgram {
         match self {
             FieldProgram::Off => true,
             FieldProgram::Constant(b) => *b == Vector3::zeros(),
-            FieldProgram::Rotating { amplitude_t, .. } => *amplitude_t == 0.0,
+            FieldProgram::Rotating {
+                amplitude_t,
+                offset_t,
+                ..
+            } => *amplitude_t == 0.0 && *offset_t == Vector3::zeros(),
             FieldProgram::Oscillating {
                 amplitude_t,
                 offset_t,
@@ -117,6 +124,7 @@ mod tests {
             phase_rad: 0.0,
             u: Vector3::y(),
             v: sense * Vector3::z(),
+            offset_t: Vector3::zeros(),
         }
     }
 

@@ -76,7 +76,7 @@ impl<'de> Deserialize<'de> for FieldSpec {
     }
 }
 
-/// B(t) = A (cos φ u + s sin φ v), φ = 2π f t + phase, s = +1 (ccw) or −1 (cw).
+/// B(t) = offset + A (cos φ u + s sin φ v), φ = 2π f t + phase, s = +1 (ccw) or −1 (cw).
 ///
 /// The plane is given either by name (`plane`) or by two vectors (`basis_u`, `basis_v`);
 /// after loading, [`Rotating::basis`] is orthonormal.
@@ -93,6 +93,10 @@ pub struct Rotating {
     /// Turning sense; default ccw (u toward v).
     #[serde(default)]
     pub sense: Sense,
+    /// Constant bias added to the turning field, T, |offset| <= 1; default 0 (a
+    /// horizontal bias steers a walker, thesis fig. 4.3).
+    #[serde(default)]
+    pub offset_t: [f64; 3],
     /// Named rotation plane; exclusive with `basis_u`/`basis_v`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     plane: Option<Plane>,
@@ -197,6 +201,7 @@ impl Rotating {
         c.range("amplitude_t", self.amplitude_t, AMPLITUDE_T);
         c.range("frequency_hz", self.frequency_hz, FREQUENCY_HZ);
         c.range("phase_deg", self.phase_deg, PHASE_DEG);
+        c.magnitude("offset_t", &self.offset_t, MAX_FIELD_T, "T");
         match (self.plane, &mut self.basis_u, &mut self.basis_v) {
             (Some(_), None, None) => {}
             (None, Some(u), Some(v)) => {

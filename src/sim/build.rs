@@ -160,6 +160,7 @@ pub fn field_program(spec: &FieldSpec) -> FieldProgram {
                 phase_rad: r.phase_deg.to_radians(),
                 u: Vector3::from(u),
                 v: r.sense.sign() * Vector3::from(v),
+                offset_t: Vector3::from(r.offset_t),
             }
         }
         FieldSpec::Oscillating(o) => FieldProgram::Oscillating {

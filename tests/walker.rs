@@ -1,0 +1,289 @@
+//! The chapter-4 cross walker on the shipped scenes: flat sheets stay put, lit arches walk,
+//! the gait follows the field (frequency, amplitude, sense), light off and SP2 bleaching
+//! stop it, a field program steers it. Speeds are compared with thesis fig. 4.2F in the
+//! README table (`cargo run --release --example thesis_table`).
+
+use gelsim::scene::Scene;
+use gelsim::sim::Simulation;
+use std::f64::consts::PI;
+
+/// The shipped scene `name` with text substitutions applied.
+fn scene(name: &str, edits: &[(&str, &str)]) -> Scene {
+    let path = format!("{}/launch_configs/{name}.yaml", env!("CARGO_MANIFEST_DIR"));
+    let mut text = std::fs::read_to_string(&path).unwrap();
+    for (from, to) in edits {
+        assert!(text.contains(from), "{name}: no {from:?} to replace");
+        text = text.replace(from, to);
+    }
+    Scene::from_yaml_str(&text).unwrap()
+}
+
+/// Sampled time series of a run.
+struct Run {
+    time_s: Vec<f64>,
+    x_m: Vec<f64>,
+    y_m: Vec<f64>,
+    span_m: Vec<f64>,
+    heading_rad: Vec<f64>,
+}
+
+/// Run `scene` for `duration_s`, sampling every step.
+fn run(scene: &Scene, duration_s: f64) -> Run {
+    let mut sim = Simulation::from_scene(scene).unwrap();
+    let mut r = Run {
+        time_s: vec![],
+        x_m: vec![],
+        y_m: vec![],
+        span_m: vec![],
+        heading_rad: vec![],
+    };
+    sim.run_until(duration_s, |sim| {
+        let o = sim.observe();
+        r.time_s.push(o.time_s);
+        r.x_m.push(o.centroid_m[0]);
+        r.y_m.push(o.centroid_m[1]);
+        r.span_m.push(o.leg_span_m);
+        r.heading_rad.push(o.heading_rad);
+    })
+    .unwrap();
+    r
+}
+
+impl Run {
+    fn index_at(&self, t_s: f64) -> usize {
+        self.time_s.partition_point(|t| *t < t_s - 1e-9)
+    }
+
+    /// Mean speed along x between `from_s` and the end, m/s.
+    fn speed_x(&self, from_s: f64) -> f64 {
+        let i = self.index_at(from_s);
+        let n = self.time_s.len() - 1;
+        (self.x_m[n] - self.x_m[i]) / (self.time_s[n] - self.time_s[i])
+    }
+
+    /// Amplitude of the leg span's Fourier component at `frequency_hz` from `from_s` to the
+    /// end, m: a Hann-windowed projection (the window keeps the 2f line and the mean from
+    /// leaking into other frequencies).
+    fn span_amplitude(&self, from_s: f64, frequency_hz: f64) -> f64 {
+        let i = self.index_at(from_s);
+        let n = self.time_s.len();
+        let (t0, t1) = (self.time_s[i], self.time_s[n - 1]);
+        let mean = self.span_m[i..].iter().sum::<f64>() / (n - i) as f64;
+        let (mut c, mut s, mut w_sum) = (0.0, 0.0, 0.0);
+        for k in i..n {
+            let w = 0.5 - 0.5 * (2.0 * PI * (self.time_s[k] - t0) / (t1 - t0)).cos();
+            let phase = 2.0 * PI * frequency_hz * self.time_s[k];
+            c += w * (self.span_m[k] - mean) * phase.cos();
+            s += w * (self.span_m[k] - mean) * phase.sin();
+            w_sum += w;
+        }
+        2.0 * (c * c + s * s).sqrt() / w_sum
+    }
+}
+
+/// Body length of the shipped cross along the legs, m (hub + 2 legs).
+const BODY_LENGTH_M: f64 = 0.0075;
+/// Field frequency of the shipped walker scenes, Hz.
+const FIELD_HZ: f64 = 0.7;
+/// Start-up transient skipped before measuring, s (the arch settles onto its tips and the
+/// gait locks to the field within a few cycles).
+const SETTLE_S: f64 = 10.0;
+
+/// In the dark the flat sheet is held by the water film under it: its net displacement
+/// stays below 1e-3 body lengths per field cycle (the lit walker makes ~4e-3).
+#[test]
+fn flat_walker_makes_no_net_progress() {
+    let r = run(&scene("walker_floor_dark", &[]), 30.0);
+    let cycles = (30.0 - SETTLE_S) * FIELD_HZ;
+    let per_cycle = r.speed_x(SETTLE_S).abs() * (30.0 - SETTLE_S) / cycles;
+    assert!(
+        per_cycle < 1e-3 * BODY_LENGTH_M,
+        "flat walker moves {per_cycle} m per cycle"
+    );
+}
+
+/// The lit arch walks along +x, and its leg span breathes at the field frequency (plus a
+/// 2f part from landing on front and back feet in turn).
+#[test]
+fn lit_walker_walks_forward_with_span_at_field_frequency() {
+    let r = run(&scene("walker_floor_lit", &[]), 30.0);
+    let v = r.speed_x(SETTLE_S);
+    eprintln!("lit walker: {:.2} µm/s", 1e6 * v);
+    assert!(
+        v * (30.0 - SETTLE_S) > 0.1e-3,
+        "walks at least 0.1 mm in 20 s: {v} m/s"
+    );
+    let at_f = r.span_amplitude(SETTLE_S, FIELD_HZ);
+    let at_2f = r.span_amplitude(SETTLE_S, 2.0 * FIELD_HZ);
+    let floor = r.span_amplitude(SETTLE_S, 1.5 * FIELD_HZ);
+    eprintln!(
+        "leg span amplitude: {:.2} µm at f, {:.2} µm at 2f, {:.2} µm at 1.5f (floor)",
+        1e6 * at_f,
+        1e6 * at_2f,
+        1e6 * floor
+    );
+    // The field's x component flattens the legs at one phase and curls them at the
+    // opposite one: a component at f well above the spectrum between harmonics.
+    assert!(at_f > 5.0 * floor, "span oscillates at the field frequency");
+}
+
+/// Mean speed rises with the field frequency over 0.3–0.7 Hz and with the field over
+/// 11.5–16 mT (thesis fig. 4.2F), and reversing the turning sense reverses the walk.
+#[test]
+fn speed_follows_frequency_field_and_sense() {
+    let speed = |amplitude: &str, frequency: &str, sense: &str| {
+        let s = scene(
+            "walker_floor_lit",
+            &[
+                ("amplitude_t: 0.0145", amplitude),
+                ("frequency_hz: 0.7", frequency),
+                ("plane: zx", sense),
+            ],
+        );
+        run(&s, 30.0).speed_x(SETTLE_S)
+    };
+    let ccw = "plane: zx";
+    let f = [
+        speed("amplitude_t: 0.0145", "frequency_hz: 0.3", ccw),
+        speed("amplitude_t: 0.0145", "frequency_hz: 0.5", ccw),
+        speed("amplitude_t: 0.0145", "frequency_hz: 0.7", ccw),
+    ];
+    let b = [
+        speed("amplitude_t: 0.0115", "frequency_hz: 0.7", ccw),
+        f[2],
+        speed("amplitude_t: 0.016", "frequency_hz: 0.7", ccw),
+    ];
+    let reversed = speed(
+        "amplitude_t: 0.0145",
+        "frequency_hz: 0.7",
+        "plane: zx\n  sense: cw",
+    );
+    eprintln!(
+        "speed vs f (0.3, 0.5, 0.7 Hz) at 14.5 mT: {:.2?} µm/s",
+        f.map(|v| 1e6 * v)
+    );
+    eprintln!(
+        "speed vs B (11.5, 14.5, 16 mT) at 0.7 Hz: {:.2?} µm/s",
+        b.map(|v| 1e6 * v)
+    );
+    eprintln!("reversed sense: {:.2} µm/s", 1e6 * reversed);
+    assert!(
+        f[0] < f[1] && f[1] < f[2],
+        "speed rises with frequency: {f:?}"
+    );
+    assert!(b[0] < b[1] && b[1] < b[2], "speed rises with field: {b:?}");
+    // Mirror symmetry x → −x of the scene maps the cw gait onto the ccw one; the
+    // discretisation is mirror-symmetric too, so the speeds agree to the Newton tolerance
+    // accumulated over the run (checked at 5 %).
+    assert!(
+        (reversed + f[2]).abs() < 0.05 * f[2],
+        "reversed {reversed} vs {}",
+        f[2]
+    );
+}
+
+/// Switching the light off lets the arch relax flat with the swelling time τ_sw and the
+/// walk stops. τ_sw is shortened to 20 s here so that three swelling times fit a short
+/// run; the mechanism is the same at the preset's 450 s (time scales with τ_sw).
+#[test]
+fn light_off_flattens_the_walker_and_stops_it() {
+    let tau = 20.0;
+    let s = scene(
+        "walker_floor_lit",
+        &[
+            (
+                "preset: sp1_walker",
+                "preset: sp1_walker\n  swelling_time_s: 20",
+            ),
+            ("pre_exposure_s: 1800", "pre_exposure_s: 200"),
+            (
+                "intensity_mw_per_cm2: 96",
+                "intensity_mw_per_cm2: 96\n    stop_s: 0.001",
+            ),
+        ],
+    );
+    let mut sim = Simulation::from_scene(&s).unwrap();
+    let curvature = |sim: &Simulation| sim.rest_shapes()[1].curvature_per_m;
+    let kappa0 = curvature(&sim);
+    sim.run_until(tau, |_| {}).unwrap();
+    let ratio = curvature(&sim) / kappa0;
+    // First-order swelling toward a non-negative target can never relax faster than
+    // e^{-t/τ}; the SP fraction's own dark decay (1/k_D = 20 s) slows it further.
+    eprintln!("rest curvature after τ_sw: {ratio:.3} of its lit value");
+    assert!(ratio >= (-1.0f64).exp() - 1e-12, "ratio {ratio}");
+    sim.run_until(5.0 * tau, |_| {}).unwrap();
+    let flat = curvature(&sim) / kappa0;
+    // Two equal time constants leave (1 + 5) e^{-5} = 0.04 after 5 τ; allow 0.1 for the
+    // nonlinear κ(r).
+    eprintln!("after 5 τ_sw: {flat:.4} of its lit value");
+    assert!(flat < 0.1, "still curved: {flat}");
+    let x0 = sim.observe().centroid_m[0];
+    sim.run_until(5.0 * tau + 20.0, |_| {}).unwrap();
+    let moved = sim.observe().centroid_m[0] - x0;
+    eprintln!("after 5 τ_sw dark: moves {:.3} µm in 20 s", 1e6 * moved);
+    // Flat again, the sheet is held like the dark walker: below 1e-3 body lengths per
+    // cycle.
+    assert!(moved.abs() < 1e-3 * BODY_LENGTH_M * 20.0 * FIELD_HZ);
+}
+
+/// The SP2 gel bleaches through under continued light (thesis fig. 4.4 B–D): the rest
+/// curvature of its legs peaks and falls as the hydrophobicity gradient disappears, and
+/// the flattened walker no longer walks. (In this model SP2 at 23.5 mW/cm² over-curls
+/// its legs at the peak, κ ≈ 1000 1/m, so it does not walk early on either; see README.)
+#[test]
+fn sp2_walker_flattens_under_continued_light_and_stops() {
+    let after = |exposure_s: f64| {
+        let s = scene(
+            "walker_sp2_transient",
+            &[(
+                "duration_s: 1800",
+                &format!("duration_s: 1800\ninitial: {{pre_exposure_s: {exposure_s}}}"),
+            )],
+        );
+        let sim = Simulation::from_scene(&s).unwrap();
+        (sim.rest_shapes()[1].curvature_per_m.abs(), s)
+    };
+    let (peak, _) = after(600.0);
+    let (late, late_scene) = after(1800.0);
+    eprintln!("SP2 leg rest curvature: {peak:.0} 1/m at 600 s, {late:.0} 1/m at 1800 s");
+    assert!(late < 0.25 * peak, "flattens: {late} vs {peak}");
+    let r = run(&late_scene, 30.0);
+    let per_cycle = r.speed_x(SETTLE_S).abs() / FIELD_HZ;
+    eprintln!(
+        "SP2 walker after 1800 s: {:.3} µm per cycle",
+        1e6 * per_cycle
+    );
+    assert!(per_cycle < 1e-3 * BODY_LENGTH_M);
+}
+
+/// The steering program turns the walker counter-clockwise in each of its three
+/// increments; the turn per increment is printed.
+#[test]
+fn steering_program_turns_the_walker() {
+    let r = run(&scene("walker_steering", &[]), 150.0);
+    let heading = |t: f64| r.heading_rad[r.index_at(t)].to_degrees();
+    // Each increment: 25 s of biased walking then 15 s in the new plane.
+    let marks = [15.0, 55.0, 95.0, 135.0];
+    let turns: Vec<f64> = marks
+        .windows(2)
+        .map(|w| heading(w[1]) - heading(w[0]))
+        .collect();
+    eprintln!("turn per increment (commanded 30°): {turns:.1?} deg");
+    for t in &turns {
+        assert!(*t > 5.0 && *t < 35.0, "increment turned {t} deg");
+    }
+    // The walker keeps walking while it turns: it leaves the x axis toward +y.
+    assert!(r.y_m.last().unwrap() > &0.0);
+}
+
+/// The same scene run twice gives bit-identical observations.
+#[test]
+fn walker_runs_are_deterministic() {
+    let s = scene("walker_floor_lit", &[]);
+    let observe = || {
+        let mut sim = Simulation::from_scene(&s).unwrap();
+        sim.run_until(3.0, |_| {}).unwrap();
+        serde_json::to_string(&sim.observe()).unwrap()
+    };
+    assert_eq!(observe(), observe());
+}
