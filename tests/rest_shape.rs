@@ -56,6 +56,41 @@ fn lit_strip_settles_to_its_rest_shape_curled_toward_the_light() {
     let obs = sim.observe();
     let middle_z = config.position_m[config.position_m.len() / 2].z;
     assert!(obs.limbs[0].tip_m[2] > middle_z);
+    // Constant light and settled swelling (τ_sw = 2 s, 400 s run): the rest shape froze,
+    // and a frozen rest shape no longer changes.
+    let frozen = sim.rest_shape_frozen_at_s().expect("rest shape froze");
+    assert!(frozen < scene.duration_s);
+    let before = sim.rest_shapes().to_vec();
+    sim.run_until(scene.duration_s + 10.0, |_| {}).unwrap();
+    assert_eq!(sim.rest_shapes(), &before[..]);
+}
+
+/// A pre-exposed body starts in its rest shape: at t = 0 every joint is at its rest
+/// rotation, so without loads nothing moves.
+#[test]
+fn pre_exposed_strip_starts_in_its_rest_shape() {
+    let text = STRIP.replace(
+        "duration_s: 400",
+        "duration_s: 1\ninitial: {pre_exposure_s: 400}",
+    );
+    let scene = Scene::from_yaml_str(&text).unwrap();
+    let mut sim = Simulation::from_scene(&scene).unwrap();
+    let kappa = sim.rest_shapes()[12].curvature_per_m;
+    assert!(kappa > 20.0, "400 s of light curl it: κ0 = {kappa}");
+    let start = sim.configuration().clone();
+    sim.step().unwrap();
+    let moved = start
+        .position_m
+        .iter()
+        .zip(&sim.configuration().position_m)
+        .map(|(a, b)| (a - b).norm())
+        .fold(0.0, f64::max);
+    // Only the rest-shape change of one chemistry step drives it: the chemistry has
+    // settled to e^{-20} (400 s against 1/k_D = 20 s) and the swelling with it.
+    assert!(
+        moved < 1e-9,
+        "the pre-exposed strip moved {moved} m in its first step"
+    );
 }
 
 #[test]

@@ -28,6 +28,8 @@ pub struct Summary {
     pub submodels: SubModels,
     /// Newton totals.
     pub solver: SolverHealth,
+    /// Sim time at which the rest shape froze (swelling settled under constant light), s.
+    pub rest_shape_frozen_at_s: Option<f64>,
 }
 
 fn load(path: &Path) -> Result<(Scene, Simulation), Box<dyn Error>> {
@@ -107,6 +109,7 @@ pub fn run(
         final_state: sim.observe(),
         submodels: sim.submodels().clone(),
         solver: sim.health(),
+        rest_shape_frozen_at_s: sim.rest_shape_frozen_at_s(),
     };
     print_summary(&summary);
     if let Some(out) = out {
@@ -153,6 +156,9 @@ fn print_summary(s: &Summary) {
         );
     }
     println!("mean SP         {:.4}", f.mean_sp_fraction);
+    if let Some(t) = s.rest_shape_frozen_at_s {
+        println!("rest shape      frozen at {t:.1} s (swelling settled under constant light)");
+    }
     println!(
         "solver          {} steps, {:.2} Newton iterations/step (max {}), {} unconverged, {} regularised",
         s.solver.steps,

@@ -65,13 +65,20 @@ impl Chemistry {
         }
     }
 
-    /// Expose the flat body to `lights` as they are at t = 0 for `duration_s` before the
-    /// run starts (chemistry and swelling only; the mechanics then starts from the
-    /// resulting rest shape).
-    pub fn pre_expose(&mut self, lights: &[LightSource], config: &Configuration, duration_s: f64) {
+    /// Expose the body to `lights` as they are at t = 0 for `duration_s` before the run
+    /// (chemistry and swelling only). Each chemistry step sees the body posed in its
+    /// current rest shape by `pose` (so curling changes the light it gets); the mechanics
+    /// then starts from the resulting rest shape.
+    pub fn pre_expose(
+        &mut self,
+        lights: &[LightSource],
+        duration_s: f64,
+        mut pose: impl FnMut(&[RestShapeState]) -> Configuration,
+    ) {
         let steps = (duration_s / self.dt_s).round() as u64;
         for _ in 0..steps {
-            self.advance(0.0, lights, config);
+            let config = pose(&self.rest);
+            self.advance(0.0, lights, &config);
         }
     }
 

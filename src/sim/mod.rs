@@ -107,7 +107,6 @@ impl Simulation {
         let n = body.segments.len();
         let flat_rest = vec![RestShapeState::flat(); n];
         let floor = scene.environment.floor.as_ref();
-        let flat = build::place(&scene.robot, &mut body.clone(), &flat_rest, floor);
         let mut chemistry = submodels.photochemistry.active.then(|| {
             let grid = LayerGrid::graded(
                 scene.robot.thickness_m(),
@@ -125,11 +124,13 @@ impl Simulation {
         });
         let lights: Vec<LightSource> = scene.lights.iter().map(build::light_source).collect();
         if let Some(chem) = &mut chemistry {
-            let flat_config = Configuration {
-                position_m: flat.position_m,
-                orientation: flat.orientation,
-            };
-            chem.pre_expose(&lights, &flat_config, scene.initial.pre_exposure_s);
+            chem.pre_expose(&lights, scene.initial.pre_exposure_s, |rest| {
+                let p = build::place(&scene.robot, &mut body.clone(), rest, floor);
+                Configuration {
+                    position_m: p.position_m,
+                    orientation: p.orientation,
+                }
+            });
         }
         let rest = chemistry
             .as_ref()
@@ -336,6 +337,12 @@ impl Simulation {
         self.chemistry
             .as_ref()
             .map_or(&self.flat_rest, |c| c.rest())
+    }
+
+    /// Sim time at which the rest shape froze because swelling settled under constant
+    /// light (chemistry then costs nothing per step), s.
+    pub fn rest_shape_frozen_at_s(&self) -> Option<f64> {
+        self.chemistry.as_ref().and_then(|c| c.frozen_at_s())
     }
 
     /// Contact points found at the start of the last step.
