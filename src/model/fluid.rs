@@ -174,7 +174,17 @@ impl FluidLoads {
             .segments
             .iter()
             .zip(length_m)
-            .map(|(s, l)| PieceFluid::plate(&self.medium, *l, s.width_m, s.thickness_m))
+            .map(|(s, l)| {
+                let mut piece = PieceFluid::plate(&self.medium, *l, s.width_m, s.thickness_m);
+                // A gel that deswells under light expels the water it loses: its mass falls
+                // by ρ_w ΔV with its volume, so its net weight (m − ρ_f V) g stays that of the
+                // reference sheet. The body keeps its reference mass, so the buoyancy keeps
+                // the reference volume too (exact in water; otherwise a sheet that shrank by
+                // 0.3 % would lose ≈ 2.4 µN of a swimmer's buoyancy, half its bubble).
+                piece.displaced_mass_kg =
+                    self.medium.density_kg_per_m3 * s.length_m * s.width_m * s.thickness_m;
+                piece
+            })
             .collect();
     }
 }
