@@ -136,7 +136,8 @@ impl Material {
             name: "pa".into(),
             source: "ch. 5.5 and fig. 5.6 (G 1.5 → 6 kPa, τ_sw ≈ 15 s); chemistry 10× faster \
                      than sp1 and f = 0.01 (optical depth ≈ 14 at 0.5 mm) are calibrated so \
-                     that light both bends and stiffens the wing"
+                     that light both bends and stiffens the wing; density makes the swimmer \
+                     neutral with its 0.5 µL bubble (§5.4)"
                 .into(),
             chromophore_fraction: 0.01,
             quantum_yield: 0.19,
@@ -146,6 +147,11 @@ impl Material {
             stiffening: StiffeningLaw::Empirical {
                 lit_to_dark_ratio: 4.0,
             },
+            // Calibrated, not measured: §5.4 says the ≈ 0.5 µL bubble (≈ 5 µN) carries the
+            // swimmer, which then hovers (fig. 5.3b, no net motion). A 30 × 5 × 0.5 mm sheet
+            // (75 µL) is neutral with it in water when ρ = ρ_w (1 + 0.5/75) ≈ 1004.86 kg/m³;
+            // the sp1 estimate (1010) would sink it at ≈ 5 mm/s.
+            density_kg_per_m3: 998.21 * (1.0 + 0.5 / 75.0),
             ..Material::sp1()
         }
     }
