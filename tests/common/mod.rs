@@ -210,3 +210,23 @@ pub fn elastica(beta: f64, phi: f64, c_range: (f64, f64)) -> Elastica {
         tip_y: y[3],
     }
 }
+
+use gelsim::sim::Simulation;
+
+/// Net centroid displacement per drive cycle, m: runs `sim` through `skip` cycles of
+/// `period_s` (the start-up transient), then `cycles` more, and returns
+/// (x(end) − x(start)) / cycles between whole-cycle boundaries, so the in-cycle
+/// oscillation cancels. Also returns the centroid at every boundary.
+pub fn displacement_per_cycle(
+    sim: &mut Simulation,
+    period_s: f64,
+    skip: usize,
+    cycles: usize,
+) -> (Vector3<f64>, Vec<Vector3<f64>>) {
+    let mut at = Vec::with_capacity(cycles + 1);
+    for k in skip..=skip + cycles {
+        sim.run_until(k as f64 * period_s, |_| {}).expect("run");
+        at.push(Vector3::from(sim.observe().centroid_m));
+    }
+    ((at[cycles] - at[0]) / cycles as f64, at)
+}
