@@ -1,16 +1,15 @@
 # Flat, dark PA swimmer in water with a 0.5 µL bubble on top at the centre (thesis §5.4,
-# fig. 5.3): no net displacement.
-# Field: along the strip axis x (the nanowires), unipolar B_x = 10 mT + 10 mT sin(2π·1 Hz t).
-# With a uniform magnetization M along x the torque on a piece is m × B with m along its
-# tangent t: τ_y ∝ sinθ B_x − cosθ B_z. A field along z puts the same torque on both
-# halves (it rocks the whole strip like a compass needle, no flap); a field along x puts
-# opposite torques on the two wings of a bent body (∝ sinθ: a flap) and none on a flat
-# one. Unipolar keeps M parallel to B, so the free strip does not flip over.
-# The flat strip therefore barely moves: only its small sag (bubble lifts the centre,
-# weight pulls the wings) is flapped, and it stays in place.
-# Density: gel net weight = bubble lift (pa preset: 0.5 µL ≈ 4.89 µN lifts the sheet).
+# fig. 5.3): the wings flap, the strokes are mirror images, no net displacement.
+# Magnetization: the two halves point away from the middle (robot.magnetization:
+# mirrored, thesis fig. 5.1a). A field along z then puts opposite torques on the two
+# halves (τ_y = −m_x B_z), so both wings flap up and down together; with a uniform
+# magnetization it would only rock the whole strip like a compass needle. The thesis
+# gives no field values; 5 mT at 1 Hz flaps the wing tips by about ±3 mm.
+# The net weight of the pa gel equals the bubble's lift (pa preset), so it hovers. Gravity
+# and the bubble sag the body a little, which breaks the z → −z symmetry slightly: see
+# tests/swimmer.rs for the residual drift (without gravity and bubble it is zero).
 name: swimmer flat
-description: "30 x 5 x 0.5 mm PA swimmer, dark, water, bubble, field along x 0-20 mT at 1 Hz"
+description: "30 x 5 x 0.5 mm PA swimmer, dark, water, bubble, 5 mT along z at 1 Hz"
 duration_s: 10
 robot:
   kind: strip
@@ -18,17 +17,18 @@ robot:
   width_m: 0.005
   thickness_m: 0.0005
   segments: 30
+  magnetization: mirrored
 material:
   preset: pa
 field:
   kind: oscillating
-  axis: [1, 0, 0]
-  amplitude_t: 0.01
+  axis: [0, 0, 1]
+  amplitude_t: 0.005
   frequency_hz: 1
-  offset_t: [0.01, 0, 0]
 environment:
   gravity_m_per_s2: [0, 0, -9.80665]
   medium: {kind: water}
   bubble: {volume_ul: 0.5}
 solver:
   dt_s: 0.005
+  chemistry_dt_s: 0.5

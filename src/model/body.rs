@@ -284,6 +284,20 @@ impl Body {
         }
     }
 
+    /// Magnetize the two halves of a strip in opposite directions, pointing away from its
+    /// middle (the swimmer of thesis fig. 5.1a: a uniform field then flaps both wings
+    /// alike). With an odd count the middle piece straddles both halves and carries none.
+    pub fn mirror_strip_magnetization(&mut self) {
+        let n = self.segments.len();
+        for (i, seg) in self.segments.iter_mut().enumerate() {
+            if 2 * i + 1 < n {
+                seg.moment_body_am2 = -seg.moment_body_am2;
+            } else if 2 * i + 1 == n {
+                seg.moment_body_am2 = Vector3::zeros();
+            }
+        }
+    }
+
     /// The chapter-4 cross walker: a rigid square-ish hub with two walking legs along ±x
     /// and two side arms along ±y, each limb `segments_per_limb` pieces.
     pub fn walker(material: &Material, sheet: Sheet, geometry: &WalkerGeometry) -> Body {

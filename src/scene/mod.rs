@@ -29,7 +29,7 @@ pub use fluid::{BubbleSpec, CustomMedium, M3_PER_MICROLITRE, MediumSpec};
 pub use initial::Initial;
 pub use light::{Light, Spot, W_PER_M2_PER_MW_PER_CM2};
 pub use material::MaterialSpec;
-pub use robot::{Clamp, Robot, Strip, Walker};
+pub use robot::{Clamp, Magnetization, Robot, Strip, Walker};
 pub use solver::Solver;
 pub use surroundings::{BoxObstacle, Floor};
 

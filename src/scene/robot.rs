@@ -44,12 +44,26 @@ pub struct Strip {
     /// How the strip is held; default free.
     #[serde(default)]
     pub clamp: Clamp,
+    /// Direction of the magnetization along the wires; default uniform.
+    #[serde(default)]
+    pub magnetization: Magnetization,
     /// World position of the root (clamped) or centre (free), m, each |x| <= 1e3; default 0.
     #[serde(default)]
     pub position_m: [f64; 3],
     /// Rotation of the long axis about world z from +x, degrees, [-360, 360]; default 0.
     #[serde(default)]
     pub heading_deg: f64,
+}
+
+/// How a strip's nanowires are magnetized.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Magnetization {
+    /// One direction along the whole strip.
+    #[default]
+    Uniform,
+    /// The two halves point away from the middle (a flapping swimmer, thesis fig. 5.1a).
+    Mirrored,
 }
 
 /// How a strip is held.

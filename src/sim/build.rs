@@ -7,23 +7,31 @@ use crate::model::field::FieldProgram;
 use crate::model::fluid::{Bubble, FluidLoads};
 use crate::model::light::{LightSource, Spot};
 use crate::model::material::Material;
-use crate::scene::{Clamp, Environment, FieldSpec, Floor, Light, M3_PER_MICROLITRE, Robot};
+use crate::scene::{
+    Clamp, Environment, FieldSpec, Floor, Light, M3_PER_MICROLITRE, Magnetization, Robot,
+};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 
 /// The rod network of a robot.
 pub fn body(robot: &Robot, material: &Material) -> Body {
     match robot {
-        Robot::Strip(s) => Body::strip(
-            material,
-            Sheet {
-                thickness_m: s.thickness_m,
-                wire_angle_rad: s.wire_angle_deg.to_radians(),
-            },
-            s.length_m,
-            s.width_m,
-            s.segments as usize,
-            s.clamp == Clamp::Root,
-        ),
+        Robot::Strip(s) => {
+            let mut body = Body::strip(
+                material,
+                Sheet {
+                    thickness_m: s.thickness_m,
+                    wire_angle_rad: s.wire_angle_deg.to_radians(),
+                },
+                s.length_m,
+                s.width_m,
+                s.segments as usize,
+                s.clamp == Clamp::Root,
+            );
+            if s.magnetization == Magnetization::Mirrored {
+                body.mirror_strip_magnetization();
+            }
+            body
+        }
         Robot::Walker(w) => Body::walker(
             material,
             Sheet {
@@ -191,16 +199,27 @@ pub fn fluid_loads(
 ) -> Option<FluidLoads> {
     let medium = environment.medium.resolve()?;
     let bubble = environment.bubble.as_ref().map(|b| {
-        let centre = match robot {
-            Robot::Strip(s) => s.segments / 2,
-            Robot::Walker(_) => 0,
+        // Default: the top of the body's middle — a walker's hub centre, a strip's
+        // midpoint (for an even count the root end of piece n/2, a joint).
+        let top = 0.5 * robot.thickness_m();
+        let (centre, default_offset) = match robot {
+            Robot::Strip(s) if s.segments % 2 == 0 => {
+                let half_piece = 0.5 * s.length_m / f64::from(s.segments);
+                (s.segments / 2, [-half_piece, 0.0, top])
+            }
+            Robot::Strip(s) => (s.segments / 2, [0.0, 0.0, top]),
+            Robot::Walker(_) => (0, [0.0, 0.0, top]),
         };
-        let top = [0.0, 0.0, 0.5 * robot.thickness_m()];
+        let default_offset = if b.segment.is_some() {
+            [0.0, 0.0, top]
+        } else {
+            default_offset
+        };
         Bubble::new(
             &medium,
             b.volume_ul * M3_PER_MICROLITRE,
             b.segment.unwrap_or(centre) as usize,
-            Vector3::from(b.offset_m.unwrap_or(top)),
+            Vector3::from(b.offset_m.unwrap_or(default_offset)),
         )
     });
     Some(FluidLoads::new(medium, bubble, body, length_m))
