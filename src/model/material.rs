@@ -156,21 +156,22 @@ impl Material {
         }
     }
 
-    /// The sp1 gel of the chapter-4 walkers with the magnetization calibrated to the
-    /// thesis's rocking gait (see `source`).
+    /// The sp1 gel of the chapter-4 walkers with the magnetization calibrated so that the
+    /// walker rocks instead of flipping over (see `source`).
     pub fn sp1_walker() -> Self {
         Material {
             name: "sp1_walker".into(),
-            source: "sp1 with M = 50 A/m: calibrated, not measured. At the 150 A/m of \
+            source: "sp1 with M = 30 A/m: calibrated, not measured. At the 150 A/m of \
                      0.5 wt% Ni fully remanent, the magnetic torque on the whole cross \
                      (M·B·V) is about 5× the net-weight torque that holds it on its feet in \
                      water: under 11.5–16 mT the lit cross flips onto its back instead of \
-                     rocking from foot to foot as in fig. 4.2C. The flip threshold of the \
-                     shipped cross at 16 mT lies between 60 and 75 A/m (0.3 and 0.7 Hz); \
-                     50 A/m is the round value below it (0.17 wt% Ni fully remanent, or \
-                     0.5 wt% partly remanent)"
+                     rocking from foot to foot as in fig. 4.2C. Criterion: the largest round \
+                     M at which the shipped lit cross flips nowhere in the thesis's range \
+                     (11.5–16 mT, 0.3–0.7 Hz); the worst case, 16 mT at 0.3 Hz, flips it \
+                     from 35 A/m up. 30 A/m is 0.1 wt% Ni fully remanent, or 0.5 wt% at a \
+                     fifth of the wires' remanence"
                 .into(),
-            magnetization_a_per_m: 50.0,
+            magnetization_a_per_m: 30.0,
             ..Material::sp1()
         }
     }
