@@ -63,7 +63,14 @@ fn check_reports_submodels_for_every_shipped_scene() {
             path.display(),
             String::from_utf8_lossy(&result.stderr)
         );
-        for name in ["photochemistry", "swelling", "magnetics", "gravity"] {
+        for name in [
+            "photochemistry",
+            "swelling",
+            "magnetics",
+            "gravity",
+            "fluid",
+            "contact",
+        ] {
             assert!(stdout.contains(name), "{}: {stdout}", path.display());
         }
     }
@@ -89,4 +96,75 @@ fn a_bad_scene_stops_before_running_with_the_key_and_range() {
     // Nothing ran: no summary was printed.
     assert!(result.stdout.is_empty());
     assert!(!Path::new("summary.json").exists());
+}
+
+/// Every shipped scene validates, runs from the CLI, and reports the sub-models a user
+/// would expect it to need (DESIGN.md §5): no fluid in a dry scene, no contact without a
+/// floor, no photochemistry without light.
+#[test]
+fn every_shipped_scene_runs_with_the_submodels_it_needs() {
+    // (scene, photochemistry, magnetics, fluid, contact)
+    let expected = [
+        ("cantilever_elastica", false, true, false, false),
+        ("strip_lit", true, false, false, false),
+        ("walker_shape_lit", true, true, false, false),
+        ("walker_floor_lit", true, true, true, true),
+        ("walker_floor_dark", false, true, true, true),
+        ("walker_incline_up", true, true, true, true),
+        ("walker_incline_down", true, true, true, true),
+        ("walker_steering", true, true, true, true),
+        ("walker_sp2_transient", true, true, true, true),
+        ("swimmer_flat", false, true, true, false),
+        ("swimmer_lit", true, true, true, false),
+        ("swimmer_phototaxis", true, true, true, false),
+    ];
+    let mut shipped: Vec<String> = std::fs::read_dir("launch_configs")
+        .unwrap()
+        .filter_map(|e| {
+            let p = e.unwrap().path();
+            (p.extension()? == "yaml").then(|| p.file_stem().unwrap().to_string_lossy().into())
+        })
+        .collect();
+    shipped.sort();
+    let mut listed: Vec<String> = expected.iter().map(|e| e.0.to_string()).collect();
+    listed.sort();
+    assert_eq!(shipped, listed, "every shipped scene is covered here");
+    for (name, photo, magnetics, fluid, contact) in expected {
+        let path = format!("launch_configs/{name}.yaml");
+        let out =
+            std::env::temp_dir().join(format!("gelsim-scene-{name}-{}.json", std::process::id()));
+        let result = gelsim()
+            .args(["run", &path, "--duration", "0.02", "--out"])
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert!(
+            result.status.success(),
+            "{name}: {}",
+            String::from_utf8_lossy(&result.stderr)
+        );
+        let json: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+        std::fs::remove_file(&out).unwrap();
+        let active = |m: &str| json["submodels"][m]["active"].as_bool().unwrap();
+        assert_eq!(active("photochemistry"), photo, "{name} photochemistry");
+        assert_eq!(active("magnetics"), magnetics, "{name} magnetics");
+        assert_eq!(active("fluid"), fluid, "{name} fluid");
+        assert_eq!(active("contact"), contact, "{name} contact");
+        // The sub-model report is printed at start, with a reason for each.
+        let stderr = String::from_utf8_lossy(&result.stderr);
+        for m in [
+            "photochemistry",
+            "swelling",
+            "magnetics",
+            "gravity",
+            "fluid",
+            "contact",
+        ] {
+            assert!(
+                stderr.contains(m),
+                "{name}: start report lacks {m}: {stderr}"
+            );
+        }
+    }
 }

@@ -1,0 +1,152 @@
+//! Measured walker speeds and swimmer displacements beside the thesis's figures, as the
+//! Markdown table in the README.
+//!
+//! `cargo run --release --example thesis_table` (about a minute on two cores). Every row
+//! runs a shipped scene from `launch_configs/`, edited only where the row says.
+
+use gelsim::scene::Scene;
+use gelsim::sim::Simulation;
+use std::thread;
+
+/// Start-up transient skipped before measuring a walker, s.
+const SETTLE_S: f64 = 10.0;
+/// Walker measuring window after the transient, s.
+const WINDOW_S: f64 = 30.0;
+/// Swimmer: drive period, skipped cycles and measured cycles.
+const SWIM_PERIOD_S: f64 = 1.0;
+const SWIM_SKIP: usize = 5;
+const SWIM_CYCLES: usize = 5;
+/// Swimmer body length, m.
+const SWIMMER_LENGTH_M: f64 = 0.030;
+
+fn scene(name: &str, edits: &[(&str, String)]) -> Scene {
+    let path = format!("{}/launch_configs/{name}.yaml", env!("CARGO_MANIFEST_DIR"));
+    let mut text = std::fs::read_to_string(&path).unwrap();
+    for (from, to) in edits {
+        assert!(text.contains(from), "{name}: no {from:?}");
+        text = text.replace(from, to);
+    }
+    Scene::from_yaml_str(&text).unwrap()
+}
+
+/// Mean centroid velocity over the window after the transient, m/s.
+fn walker_velocity(scene: &Scene) -> [f64; 3] {
+    let mut sim = Simulation::from_scene(scene).unwrap();
+    sim.run_until(SETTLE_S, |_| {}).unwrap();
+    let a = sim.observe().centroid_m;
+    sim.run_until(SETTLE_S + WINDOW_S, |_| {}).unwrap();
+    let b = sim.observe().centroid_m;
+    std::array::from_fn(|k| (b[k] - a[k]) / WINDOW_S)
+}
+
+/// Heading change of each 30° increment of the steering program, degrees.
+fn steering_turns() -> Vec<f64> {
+    let mut sim = Simulation::from_scene(&scene("walker_steering", &[])).unwrap();
+    [15.0, 55.0, 95.0, 135.0]
+        .iter()
+        .map(|t| {
+            sim.run_until(*t, |_| {}).unwrap();
+            sim.observe().heading_rad.to_degrees()
+        })
+        .collect::<Vec<_>>()
+        .windows(2)
+        .map(|w| w[1] - w[0])
+        .collect()
+}
+
+/// Net centroid displacement per drive cycle, in body lengths (x, z).
+fn swimmer_per_cycle(name: &str) -> (f64, f64) {
+    let mut sim = Simulation::from_scene(&scene(name, &[])).unwrap();
+    sim.run_until(SWIM_SKIP as f64 * SWIM_PERIOD_S, |_| {})
+        .unwrap();
+    let a = sim.observe().centroid_m;
+    sim.run_until((SWIM_SKIP + SWIM_CYCLES) as f64 * SWIM_PERIOD_S, |_| {})
+        .unwrap();
+    let b = sim.observe().centroid_m;
+    let per = |k: usize| (b[k] - a[k]) / (SWIM_CYCLES as f64 * SWIMMER_LENGTH_M);
+    (per(0), per(2))
+}
+
+fn main() {
+    let grid: Vec<(f64, f64)> = [0.0115, 0.0145, 0.016]
+        .iter()
+        .flat_map(|b| [0.3, 0.5, 0.7].map(|f| (*b, f)))
+        .collect();
+    let speeds: Vec<[f64; 3]> = thread::scope(|s| {
+        let jobs: Vec<_> = grid
+            .iter()
+            .map(|(b, f)| {
+                s.spawn(move || {
+                    walker_velocity(&scene(
+                        "walker_floor_lit",
+                        &[
+                            ("amplitude_t: 0.0145", format!("amplitude_t: {b}")),
+                            ("frequency_hz: 0.7", format!("frequency_hz: {f}")),
+                        ],
+                    ))
+                })
+            })
+            .collect();
+        jobs.into_iter().map(|j| j.join().unwrap()).collect()
+    });
+    let (dark, up, down, turns, swim) = thread::scope(|s| {
+        let dark = s.spawn(|| walker_velocity(&scene("walker_floor_dark", &[])));
+        let up = s.spawn(|| walker_velocity(&scene("walker_incline_up", &[])));
+        let down = s.spawn(|| walker_velocity(&scene("walker_incline_down", &[])));
+        let turns = s.spawn(steering_turns);
+        let swim = s
+            .spawn(|| ["swimmer_flat", "swimmer_lit", "swimmer_phototaxis"].map(swimmer_per_cycle));
+        (
+            dark.join().unwrap(),
+            up.join().unwrap(),
+            down.join().unwrap(),
+            turns.join().unwrap(),
+            swim.join().unwrap(),
+        )
+    });
+    let mm_s = |v: f64| format!("{:.3}", 1e3 * v);
+    let slope = 9.0_f64.to_radians();
+    let along_slope = |v: &[f64; 3]| v[0] * slope.cos() + v[2] * slope.sin();
+    println!("| Case (scene) | gelsim | Thesis |");
+    println!("|---|---|---|");
+    for ((b, f), v) in grid.iter().zip(&speeds) {
+        println!(
+            "| lit walker, {:.1} mT, {f} Hz (`walker_floor_lit`) | {} mm/s | 0.7–2 mm/s over this grid, rising with f and B (fig. 4.2F) |",
+            1e3 * b,
+            mm_s(v[0])
+        );
+    }
+    println!(
+        "| flat walker, dark, 14.5 mT, 0.7 Hz (`walker_floor_dark`) | {} mm/s | no response when flat (§4.3.3) |",
+        mm_s(dark[0])
+    );
+    println!(
+        "| lit walker up a 9° incline (`walker_incline_up`) | {} mm/s along the slope | climbs, at a different speed than descending (fig. 4.6B) |",
+        mm_s(along_slope(&up))
+    );
+    println!(
+        "| lit walker down a 9° incline (`walker_incline_down`) | {} mm/s along the slope | descends (fig. 4.6B) |",
+        mm_s(along_slope(&down))
+    );
+    println!(
+        "| steering, three commanded 30° increments (`walker_steering`) | {} deg | 30°, 30°, 30° (fig. 4.3A) |",
+        turns
+            .iter()
+            .map(|t| format!("{t:.1}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    let [flat, lit, taxis] = swim;
+    println!(
+        "| flat swimmer, dark (`swimmer_flat`) | x {:+.1e}, z {:+.1e} body lengths per cycle | no net displacement (fig. 5.3b) |",
+        flat.0, flat.1
+    );
+    println!(
+        "| light-bent swimmer (`swimmer_lit`) | x {:+.1e}, z {:+.1e} body lengths per cycle | net motion along +z (fig. 5.4b) |",
+        lit.0, lit.1
+    );
+    println!(
+        "| swimmer with one wing lit (`swimmer_phototaxis`) | x {:+.1e}, z {:+.1e} body lengths per cycle | toward the stiffer (lit, +x) wing (fig. 5.7c) |",
+        taxis.0, taxis.1
+    );
+}
