@@ -33,10 +33,10 @@ pub struct Light {
     pub direction: [f64; 3],
     /// Intensity, W/m², [0, 1e6]; after loading always set.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    intensity_w_per_m2: Option<f64>,
+    pub(super) intensity_w_per_m2: Option<f64>,
     /// Intensity, mW/cm² (×10 → W/m²); after loading always `None`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    intensity_mw_per_cm2: Option<f64>,
+    pub(super) intensity_mw_per_cm2: Option<f64>,
     /// Footprint in the world x–y plane; `None` lights everything.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub spot: Option<Spot>,
@@ -69,7 +69,7 @@ impl Light {
     }
 
     /// Check and normalise: unit direction, intensity in W/m².
-    fn check(&mut self, c: &mut Checker) {
+    pub(crate) fn check(&mut self, c: &mut Checker) {
         if self.name.trim().is_empty() {
             c.fail(
                 "name",

@@ -6,6 +6,7 @@
 //! (The types also implement `Deserialize` so they can be serialised back; deserialising
 //! them directly skips validation — load scenes through `Scene` instead.)
 
+mod command;
 mod error;
 mod field;
 mod fluid;
@@ -23,6 +24,7 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
+pub use command::Command;
 pub use error::{SceneError, Violation};
 pub use field::{Constant, FieldSpec, Oscillating, Plane, Program, ProgramStep, Rotating, Sense};
 pub use fluid::{BubbleSpec, CustomMedium, M3_PER_MICROLITRE, MediumSpec};

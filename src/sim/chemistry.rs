@@ -82,6 +82,11 @@ impl Chemistry {
         }
     }
 
+    /// Resume after a change of the lights (a frozen rest shape may evolve again).
+    pub fn wake(&mut self) {
+        self.frozen_at_s = None;
+    }
+
     /// Sim time at which the rest shape froze (swelling settled under constant light).
     pub fn frozen_at_s(&self) -> Option<f64> {
         self.frozen_at_s

@@ -19,12 +19,23 @@ use crate::model::integrator::{
 use crate::model::layers::LayerGrid;
 use crate::model::light::LightSource;
 use crate::model::material::Material;
-use crate::scene::Scene;
+use crate::scene::{Command, Scene, Violation};
 use chemistry::Chemistry;
 use nalgebra::Vector3;
 use observation::{Observation, Odometry, centroid_m, observe};
 use serde::Serialize;
-use submodels::SubModels;
+use submodels::{Drive, SubModels};
+
+/// Why a command was rejected (the simulation goes on unchanged).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum CommandError {
+    /// A value out of range or malformed, with the field and the allowed range.
+    #[error("{}", .0.iter().map(|v| v.to_string()).collect::<Vec<_>>().join("; "))]
+    Invalid(Vec<Violation>),
+    /// The scene does not model what the command needs.
+    #[error("{0}")]
+    Unavailable(String),
+}
 
 /// Why a simulation cannot be built or cannot go on.
 #[derive(Debug, thiserror::Error)]
@@ -85,6 +96,10 @@ pub struct Simulation {
     flat_rest: Vec<RestShapeState>,
     lights: Vec<LightSource>,
     field: FieldProgram,
+    /// Sim time at which the current field program started, s.
+    field_origin_s: f64,
+    /// Field that acted over the last step (at its end), T.
+    applied_field_t: Vector3<f64>,
     fluid: Option<FluidLoads>,
     gravity_m_per_s2: Vector3<f64>,
     collision: Option<CollisionWorld>,
@@ -99,9 +114,15 @@ pub struct Simulation {
 }
 
 impl Simulation {
-    /// Build from a validated scene.
+    /// Build from a validated scene, run as written.
     pub fn from_scene(scene: &Scene) -> Result<Self, SimError> {
-        let submodels = SubModels::choose(scene)?;
+        Self::from_scene_for(scene, Drive::Scripted)
+    }
+
+    /// Build from a validated scene driven as `drive` says (commands need the sub-models
+    /// they could switch on).
+    pub fn from_scene_for(scene: &Scene, drive: Drive) -> Result<Self, SimError> {
+        let submodels = SubModels::choose_for(scene, drive)?;
         let material = scene.material();
         let mut body = build::body(&scene.robot, &material);
         let n = body.segments.len();
@@ -165,7 +186,7 @@ impl Simulation {
             CollisionWorld::new(&body, &config, &mech.length_m, &obstacles, &settings)
         });
         let odometry = Odometry::new(centroid_m(&body, &config));
-        Ok(Simulation {
+        let mut sim = Simulation {
             odometry,
             state: BodyState::at_rest(config),
             collision,
@@ -181,6 +202,8 @@ impl Simulation {
             chemistry,
             flat_rest,
             lights,
+            field_origin_s: 0.0,
+            applied_field_t: Vector3::zeros(),
             field: if submodels.magnetics.active {
                 build::field_program(&scene.field)
             } else {
@@ -197,7 +220,9 @@ impl Simulation {
             time_s: 0.0,
             health: SolverHealth::default(),
             body,
-        })
+        };
+        sim.applied_field_t = sim.field_at(0.0);
+        Ok(sim)
     }
 
     /// Advance one mechanics step (and the chemistry when it is due).
@@ -220,8 +245,9 @@ impl Simulation {
             );
         }
         let t_end = self.time_s + self.dt_s;
+        self.applied_field_t = self.field_at(t_end);
         let loads = Loads {
-            field_t: self.field.at(t_end),
+            field_t: self.applied_field_t,
             gravity_m_per_s2: self.gravity_m_per_s2,
             contact: self.collision.is_some().then_some(ContactLoads {
                 points: &self.contacts,
@@ -297,9 +323,47 @@ impl Simulation {
             &self.state.config,
             &self.odometry,
             self.time_s,
-            self.field.at(self.time_s),
+            self.applied_field_t,
             sp,
         )
+    }
+
+    /// Applied field at sim time `t_s`, T.
+    fn field_at(&self, t_s: f64) -> Vector3<f64> {
+        self.field.at(t_s - self.field_origin_s)
+    }
+
+    /// Apply a drive command; it takes effect at the next step. A rejected command
+    /// changes nothing.
+    pub fn apply(&mut self, mut command: Command) -> Result<(), CommandError> {
+        command.validate().map_err(CommandError::Invalid)?;
+        match command {
+            Command::Light(light) => {
+                let Some(chem) = &mut self.chemistry else {
+                    return Err(CommandError::Unavailable(
+                        "light: photochemistry is off in this scene; name the light in the \
+                         scene's lights (any intensity) or set models.photochemistry: on"
+                            .into(),
+                    ));
+                };
+                chem.wake();
+                let source = build::light_source(&light);
+                match self.lights.iter_mut().find(|l| l.name == source.name) {
+                    Some(existing) => *existing = source,
+                    None => self.lights.push(source),
+                }
+            }
+            Command::Field(spec) => {
+                if !self.submodels.magnetics.active {
+                    return Err(CommandError::Unavailable(
+                        "field: magnetics is off in this scene; set models.magnetics: on".into(),
+                    ));
+                }
+                self.field = build::field_program(&spec);
+                self.field_origin_s = self.time_s;
+            }
+        }
+        Ok(())
     }
 
     /// Sim time, s.

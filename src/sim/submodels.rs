@@ -34,6 +34,16 @@ pub struct SubModels {
     pub fluid: Decision,
 }
 
+/// How a simulation's drive (light, field) changes over the run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Drive {
+    /// Only as the scene file schedules it.
+    Scripted,
+    /// Also by commands at run time (ROS 2, IPC): anything the scene could switch on is
+    /// modelled from the start.
+    Commanded,
+}
+
 /// A contradictory choice of sub-models.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Conflict(pub String);
@@ -78,19 +88,33 @@ fn decide(
 }
 
 impl SubModels {
-    /// Decide for `scene`.
+    /// Decide for `scene` run as it is written.
     pub fn choose(scene: &Scene) -> Result<Self, Conflict> {
+        Self::choose_for(scene, Drive::Scripted)
+    }
+
+    /// Decide for `scene` driven as `drive` says.
+    pub fn choose_for(scene: &Scene, drive: Drive) -> Result<Self, Conflict> {
+        let commanded = drive == Drive::Commanded;
         let lit = scene
             .lights
             .iter()
-            .filter(|l| l.intensity_w_per_m2() > 0.0)
+            .filter(|l| commanded || l.intensity_w_per_m2() > 0.0)
             .count();
         let photochemistry = decide(
             "photochemistry",
             scene.models.photochemistry,
             lit > 0,
-            format!("{lit} light source(s) with non-zero intensity"),
-            "no light source with non-zero intensity",
+            if commanded {
+                format!("{lit} light source(s) that commands may switch on")
+            } else {
+                format!("{lit} light source(s) with non-zero intensity")
+            },
+            if commanded {
+                "the scene names no light source for commands to set"
+            } else {
+                "no light source with non-zero intensity"
+            },
         );
         let swelling = decide(
             "swelling",
@@ -110,8 +134,12 @@ impl SubModels {
         let magnetics = decide(
             "magnetics",
             scene.models.magnetics,
-            !field_off,
-            "a non-zero magnetic field program is set".into(),
+            commanded || !field_off,
+            if commanded {
+                "field commands may arrive".into()
+            } else {
+                "a non-zero magnetic field program is set".into()
+            },
             "the field is off or identically zero",
         );
         let g = scene.environment.gravity_m_per_s2;
