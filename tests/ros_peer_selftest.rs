@@ -23,11 +23,11 @@ fn script(name: &str) -> PathBuf {
 fn python(requirements: &[&str]) -> PathBuf {
     let started = Instant::now();
     let python = python_env::python_with(requirements);
-    eprintln!(
+    python_env::progress(&format!(
         "python_with({requirements:?}) took {:.1} s -> {}",
         started.elapsed().as_secs_f64(),
         python.display()
-    );
+    ));
     python
 }
 

@@ -46,11 +46,11 @@ pub fn python_with(requirements: &[&str]) -> PathBuf {
     lock.lock()
         .unwrap_or_else(|e| panic!("cannot lock {}: {e}", lock_path.display()));
     if waited.elapsed().as_secs_f64() > 1.0 {
-        eprintln!(
+        progress(&format!(
             "python_env: waited {:.1} s for another test preparing {}",
             waited.elapsed().as_secs_f64(),
             venv.display()
-        );
+        ));
     }
 
     // Under the lock: look again, another process may have done the work.
@@ -63,6 +63,12 @@ pub fn python_with(requirements: &[&str]) -> PathBuf {
     }
     drop(lock);
     python
+}
+
+/// A line on the process's stderr, past the test harness's output capture (which only
+/// takes `print!`/`eprint!`), so that a slow first install shows what it is doing.
+pub fn progress(line: &str) {
+    let _ = writeln!(std::io::stderr(), "{line}");
 }
 
 /// `<target>/py-venv`, or `$GELSIM_PY_VENV`.
@@ -104,7 +110,10 @@ fn runs(python: &Path) -> bool {
 fn create_venv(venv: &Path) {
     let base = std::env::var("GELSIM_PYTHON").unwrap_or_else(|_| "python3".to_string());
     let started = Instant::now();
-    eprintln!("python_env: creating {} with {base}", venv.display());
+    progress(&format!(
+        "python_env: creating {} with {base}",
+        venv.display()
+    ));
     if venv.exists() {
         fs::remove_dir_all(venv)
             .unwrap_or_else(|e| panic!("cannot remove the broken {}: {e}", venv.display()));
@@ -136,19 +145,19 @@ fn create_venv(venv: &Path) {
         )
     });
     // The rename moved the scripts' shebangs out of date; `python -m pip` needs none.
-    eprintln!(
+    progress(&format!(
         "python_env: venv ready in {:.1} s",
         started.elapsed().as_secs_f64()
-    );
+    ));
 }
 
 fn install(venv: &Path, python: &Path, todo: &[String]) {
     let started = Instant::now();
-    eprintln!(
+    progress(&format!(
         "python_env: pip install {} into {} (this can take a minute)",
         todo.join(" "),
         venv.display()
-    );
+    ));
     let status = Command::new(python)
         .args([
             "-m",
@@ -175,11 +184,11 @@ fn install(venv: &Path, python: &Path, todo: &[String]) {
         recorded.insert(project_name(requirement), requirement.clone());
     }
     write_recorded(venv, &recorded);
-    eprintln!(
+    progress(&format!(
         "python_env: installed {} in {:.1} s",
         todo.join(" "),
         started.elapsed().as_secs_f64()
-    );
+    ));
 }
 
 /// The requirements not yet recorded as installed (exact strings, so a new pin of an

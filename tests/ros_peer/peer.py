@@ -59,7 +59,8 @@ OUTPUT FORMAT (result.json; every non-finite float is written as null):
 {
   "domain": int, "namespace": "/walker1", "seconds": float,
   "started_unix_s": float, "finished_unix_s": float,
-  "published": {                       # one entry per command given
+  "published": {                       # per command topic; a list of such objects
+                                       # when several things went on one topic
     "rt/walker1/field": {
       "type": "gelsim_msgs::msg::dds_::FieldCommand_",
       "kind": "sample" | "raw" | "truncated",
@@ -455,7 +456,8 @@ def parse_args(argv=None):
     parser.add_argument("--magnetic-field", help="MagneticField x,y,z in T")
     parser.add_argument("--frame-id", default="world", help="header.frame_id of --magnetic-field")
     parser.add_argument("--raw-bytes", action="append", metavar="TOPIC:HEX",
-                        help="publish exact bytes (encapsulation header included) on a command topic")
+                        help="publish a sample whose CDR body (after the 00 01 00 00 header) is HEX "
+                        "on a command topic (field, light, magnetic_field)")
     parser.add_argument("--truncated-field", action="store_true",
                         help="publish a too-short struct under the FieldCommand type name")
     parser.add_argument("--publish-for", type=float, default=1.0,
