@@ -4,5 +4,6 @@
 //! `sim` (stepper, sub-model choice, observations) → adapters (`cli`).
 pub mod cli;
 pub mod model;
+pub mod ros;
 pub mod scene;
 pub mod sim;
