@@ -1,1 +1,2 @@
+pub mod convert;
 pub mod messages;
