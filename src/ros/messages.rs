@@ -1,7 +1,7 @@
 //! ROS 2 message types as plain Rust structs (the wire form `ros2-client` serialises as CDR,
 //! field by field in declaration order).
 //!
-//! Every struct is declared once, with [`ros_message!`], which generates the struct and
+//! Every struct is declared once, with `ros_message!`, which generates the struct and
 //! its [`RosMessage`] description (package, name, field table, constants) from the same
 //! tokens, so the topic type name and the `.msg` parity test (`tests/ros_msgs.rs`) cannot
 //! drift from the struct. The ROS type of each field is derived from its Rust type by
