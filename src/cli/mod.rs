@@ -1,5 +1,6 @@
 //! Command-line adapter: `gelsim run` and `gelsim check`.
 
+mod node;
 mod progress;
 mod run;
 mod trace;
@@ -35,6 +36,31 @@ enum Command {
         #[arg(long, default_value_t = 0.1)]
         trace_interval: f64,
     },
+    /// Run scenes as a ROS 2 node: publish pose, leg span, body state, markers, /tf,
+    /// /clock and /diagnostics; take light and field commands.
+    Node {
+        /// Scene files (YAML), one robot each.
+        #[arg(required = true)]
+        scenes: Vec<PathBuf>,
+        /// Namespace of each robot, in scene order (default: /<scene file stem>).
+        #[arg(long = "namespace")]
+        namespaces: Vec<String>,
+        /// Real-time factor, or `max` to run as fast as possible.
+        #[arg(long, default_value = "1")]
+        rate: String,
+        /// DDS domain id (ROS_DOMAIN_ID).
+        #[arg(long, default_value_t = 0)]
+        domain_id: u16,
+        /// Stop after this much sim time, s (default: run until Ctrl-C).
+        #[arg(long)]
+        duration: Option<f64>,
+        /// Publish rate of pose, leg_span and /tf, Hz of sim time.
+        #[arg(long, default_value_t = 50.0)]
+        state_hz: f64,
+        /// Publish rate of body_state and markers, Hz of sim time.
+        #[arg(long, default_value_t = 10.0)]
+        body_hz: f64,
+    },
     /// Validate a scene and print which sub-models will run and why.
     Check {
         /// Scene file (YAML).
@@ -59,6 +85,23 @@ pub fn main() -> ExitCode {
             trace.as_deref().map(|p| (p, trace_interval)),
         ),
         Command::Check { scene } => run::check(&scene),
+        Command::Node {
+            scenes,
+            namespaces,
+            rate,
+            domain_id,
+            duration,
+            state_hz,
+            body_hz,
+        } => node::node(
+            &scenes,
+            &namespaces,
+            &rate,
+            domain_id,
+            duration,
+            state_hz,
+            body_hz,
+        ),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

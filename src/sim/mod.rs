@@ -366,6 +366,14 @@ impl Simulation {
         Ok(())
     }
 
+    /// Propagation direction of the light source `name`, if the simulation has it.
+    pub fn light_direction(&self, name: &str) -> Option<[f64; 3]> {
+        self.lights
+            .iter()
+            .find(|l| l.name == name)
+            .map(|l| l.direction.into())
+    }
+
     /// Sim time, s.
     pub fn time_s(&self) -> f64 {
         self.time_s

@@ -1,0 +1,410 @@
+//! `gelsim node`: robots as a ROS 2 node over `ros2-client` (DDS, no ROS 2 install).
+//!
+//! Per robot namespace `<ns>`: publishes `<ns>/pose` (geometry_msgs/PoseStamped),
+//! `<ns>/leg_span`, `<ns>/body_state` (gelsim_msgs) and `<ns>/markers`
+//! (visualization_msgs/MarkerArray); subscribes `<ns>/light`, `<ns>/field`
+//! (gelsim_msgs) and `<ns>/magnetic_field` (sensor_msgs/MagneticField). Shared: `/tf`
+//! (world → `<ns>/base_link`), `/clock` (rosgraph_msgs/Clock, sim time) and
+//! `/diagnostics`. Every stamp is sim time. State topics are reliable and
+//! transient-local with depth 1, so a subscriber that joins late gets the current state.
+
+use super::convert;
+use super::markers::body_markers;
+use super::messages::{
+    BodyState, Clock, DiagnosticArray, DiagnosticStatus, FieldCommand, KeyValue, LegSpan,
+    LightCommand, MagneticField, MarkerArray, PoseStamped, RosMessage, TFMessage,
+};
+use crate::scene::Scene;
+use crate::sim::Simulation;
+use crate::sim::submodels::Drive;
+use ros2_client::{
+    Context, ContextOptions, MessageTypeName, Name, Node, NodeName, NodeOptions, Publisher,
+    QosProfile, Subscription,
+    qos::{Durability, History, WhenFull},
+};
+use serde::{Serialize, de::DeserializeOwned};
+use std::error::Error;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
+
+/// World frame of every pose and transform.
+pub const WORLD_FRAME: &str = "world";
+
+/// How fast sim time runs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Pacing {
+    /// Sim time = factor × wall time.
+    RealTime(f64),
+    /// As fast as the machine allows.
+    Max,
+}
+
+/// Publish rates in sim time, Hz.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PublishRates {
+    /// `pose`, `leg_span`, `/tf`.
+    pub state_hz: f64,
+    /// `body_state` and `markers`.
+    pub body_hz: f64,
+    /// `/clock`.
+    pub clock_hz: f64,
+    /// `/diagnostics`.
+    pub diagnostics_hz: f64,
+}
+
+impl Default for PublishRates {
+    fn default() -> Self {
+        PublishRates {
+            state_hz: 50.0,
+            body_hz: 10.0,
+            clock_hz: 100.0,
+            diagnostics_hz: 1.0,
+        }
+    }
+}
+
+/// What `gelsim node` runs.
+#[derive(Debug, Clone)]
+pub struct NodeConfig {
+    /// Each robot's scene and namespace (e.g. `/walker1`).
+    pub robots: Vec<(Scene, String)>,
+    /// Pacing against the wall clock.
+    pub pacing: Pacing,
+    /// DDS domain.
+    pub domain_id: u16,
+    /// Publish rates.
+    pub rates: PublishRates,
+    /// Stop after this much sim time, s (`None`: until SIGINT/SIGTERM).
+    pub duration_s: Option<f64>,
+}
+
+/// ROS name and type of a topic `name` (absolute, e.g. `/walker1/pose`) carrying `M`.
+fn topic_name<M: RosMessage>(name: &str) -> Result<(Name, MessageTypeName), Box<dyn Error>> {
+    let (namespace, base) = match name.rsplit_once('/') {
+        Some(("", base)) => ("/", base),
+        Some((ns, base)) => (ns, base),
+        None => ("/", name),
+    };
+    Ok((
+        Name::new(namespace, base)?,
+        MessageTypeName::new(M::PACKAGE, M::NAME),
+    ))
+}
+
+fn publisher<M: RosMessage + Serialize>(
+    node: &mut Node,
+    name: &str,
+    qos: QosProfile,
+) -> Result<Publisher<M>, Box<dyn Error>> {
+    let (name, type_name) = topic_name::<M>(name)?;
+    let topic = node.create_topic(&name, type_name, &qos)?;
+    Ok(node.create_publisher(&topic, Some(qos))?)
+}
+
+fn subscription<M: RosMessage + DeserializeOwned + 'static>(
+    node: &mut Node,
+    name: &str,
+) -> Result<Subscription<M>, Box<dyn Error>> {
+    let qos = QosProfile::subscription_default()
+        .reliability_reliable(WhenFull::DEFAULT)
+        .durability(Durability::Volatile)
+        .history(History::KeepLast { depth: 10 });
+    let (name, type_name) = topic_name::<M>(name)?;
+    let topic = node.create_topic(&name, type_name, &qos)?;
+    Ok(node.create_subscription(&topic, Some(qos))?)
+}
+
+/// One robot of the node: its simulation, topics and command statistics.
+struct Robot {
+    namespace: String,
+    sim: Simulation,
+    pose: Publisher<PoseStamped>,
+    leg_span: Publisher<LegSpan>,
+    body_state: Publisher<BodyState>,
+    markers: Publisher<MarkerArray>,
+    light: Subscription<LightCommand>,
+    field: Subscription<FieldCommand>,
+    magnetic_field: Subscription<MagneticField>,
+    accepted: u64,
+    rejected: u64,
+    last_rejection: String,
+}
+
+impl Robot {
+    fn new(node: &mut Node, scene: &Scene, namespace: &str) -> Result<Self, Box<dyn Error>> {
+        let state = QosProfile::publisher_default()
+            .reliability_reliable(WhenFull::DEFAULT)
+            .durability(Durability::TransientLocal)
+            .history(History::KeepLast { depth: 1 });
+        let topic = |leaf: &str| format!("{namespace}/{leaf}");
+        Ok(Robot {
+            namespace: namespace.to_string(),
+            sim: Simulation::from_scene_for(scene, Drive::Commanded)?,
+            pose: publisher(node, &topic("pose"), state.clone())?,
+            leg_span: publisher(node, &topic("leg_span"), state.clone())?,
+            body_state: publisher(node, &topic("body_state"), state.clone())?,
+            markers: publisher(node, &topic("markers"), state)?,
+            light: subscription(node, &topic("light"))?,
+            field: subscription(node, &topic("field"))?,
+            magnetic_field: subscription(node, &topic("magnetic_field"))?,
+            accepted: 0,
+            rejected: 0,
+            last_rejection: String::new(),
+        })
+    }
+
+    /// `<ns>/base_link` (a TF frame id).
+    fn base_frame(&self) -> String {
+        convert::base_link_frame(&self.namespace)
+    }
+
+    /// Apply every command that has arrived; count and report the rejected ones.
+    fn take_commands(&mut self) {
+        let mut outcomes = Vec::new();
+        let sim = &self.sim;
+        drain(&self.light, "light", &mut outcomes, |m| {
+            convert::light_command(m, sim.light_direction(&m.source)).map_err(|e| e.to_string())
+        });
+        drain(&self.field, "field", &mut outcomes, |m| {
+            convert::field_command(m).map_err(|e| e.to_string())
+        });
+        drain(&self.magnetic_field, "magnetic_field", &mut outcomes, |m| {
+            Ok(convert::magnetic_field_command(m))
+        });
+        for (topic, outcome) in outcomes {
+            let result =
+                outcome.and_then(|command| self.sim.apply(command).map_err(|e| e.to_string()));
+            match result {
+                Ok(()) => self.accepted += 1,
+                Err(reason) => {
+                    self.rejected += 1;
+                    self.last_rejection = format!("{topic}: {reason}");
+                    eprintln!(
+                        "warning: {}/{topic}: command rejected: {reason}",
+                        self.namespace
+                    );
+                }
+            }
+        }
+    }
+
+    fn publish_state(&self) -> Result<(), Box<dyn Error>> {
+        let o = self.sim.observe();
+        self.pose
+            .publish(convert::pose_stamped(&o, WORLD_FRAME))
+            .map_err(|e| format!("{}/pose: {e:?}", self.namespace))?;
+        self.leg_span
+            .publish(convert::leg_span(&o, &self.base_frame()))
+            .map_err(|e| format!("{}/leg_span: {e:?}", self.namespace))?;
+        Ok(())
+    }
+
+    fn publish_body(&self) -> Result<(), Box<dyn Error>> {
+        let o = self.sim.observe();
+        self.body_state
+            .publish(convert::body_state(&o, WORLD_FRAME))
+            .map_err(|e| format!("{}/body_state: {e:?}", self.namespace))?;
+        let header = convert::header(o.time_s, WORLD_FRAME);
+        self.markers
+            .publish(body_markers(&self.sim, &self.namespace, &header))
+            .map_err(|e| format!("{}/markers: {e:?}", self.namespace))?;
+        Ok(())
+    }
+
+    fn status(&self, wall_s: f64) -> DiagnosticStatus {
+        let h = self.sim.health();
+        let rtf = self.sim.time_s() / wall_s.max(1e-9);
+        let value = |key: &str, v: String| KeyValue {
+            key: key.into(),
+            value: v,
+        };
+        let (level, message) = if self.rejected > 0 {
+            (
+                DiagnosticStatus::WARN,
+                format!("{} command(s) rejected", self.rejected),
+            )
+        } else {
+            (DiagnosticStatus::OK, "running".to_string())
+        };
+        DiagnosticStatus {
+            level,
+            name: format!("gelsim: {}", self.namespace),
+            message,
+            hardware_id: self.namespace.clone(),
+            values: vec![
+                value("sim_time_s", format!("{:.6}", self.sim.time_s())),
+                value("real_time_factor", format!("{rtf:.3}")),
+                value("accepted_commands", self.accepted.to_string()),
+                value("rejected_commands", self.rejected.to_string()),
+                value("last_rejection", self.last_rejection.clone()),
+                value(
+                    "newton_iterations_per_step",
+                    format!("{:.3}", h.newton_iterations as f64 / h.steps.max(1) as f64),
+                ),
+                value("unconverged_steps", h.unconverged_steps.to_string()),
+            ],
+        }
+    }
+}
+
+/// Take every sample waiting on `sub`, converting each with `to_command`; a sample that
+/// does not even deserialise is a rejected command too.
+fn drain<M: DeserializeOwned + 'static, F>(
+    sub: &Subscription<M>,
+    topic: &'static str,
+    out: &mut Vec<(&'static str, Result<crate::scene::Command, String>)>,
+    to_command: F,
+) where
+    F: Fn(&M) -> Result<crate::scene::Command, String>,
+{
+    loop {
+        match sub.take() {
+            Ok(Some((msg, _info))) => out.push((topic, to_command(&msg))),
+            Ok(None) => break,
+            Err(e) => out.push((topic, Err(format!("malformed sample: {e:?}")))),
+        }
+    }
+}
+
+/// A schedule of publish instants in sim time.
+struct Every {
+    period_s: f64,
+    next_s: f64,
+}
+
+impl Every {
+    fn new(rate_hz: f64) -> Self {
+        Every {
+            period_s: 1.0 / rate_hz,
+            next_s: 0.0,
+        }
+    }
+
+    fn due(&mut self, t_s: f64) -> bool {
+        if t_s + 1e-9 < self.next_s {
+            return false;
+        }
+        while self.next_s <= t_s + 1e-9 {
+            self.next_s += self.period_s;
+        }
+        true
+    }
+}
+
+/// Run the node until the duration is reached or SIGINT/SIGTERM arrives.
+pub fn run(config: &NodeConfig) -> Result<(), Box<dyn Error>> {
+    let stop = Arc::new(AtomicBool::new(false));
+    {
+        let stop = stop.clone();
+        ctrlc::set_handler(move || stop.store(true, Ordering::SeqCst))?;
+    }
+    let context = Context::with_options(ContextOptions::new().domain_id(config.domain_id))?;
+    let mut node = context.new_node(NodeName::new("/", "gelsim")?, NodeOptions::new())?;
+    let spinner = node.spinner()?;
+    std::thread::spawn(move || futures::executor::block_on(spinner.spin()));
+    let mut robots = config
+        .robots
+        .iter()
+        .map(|(scene, ns)| Robot::new(&mut node, scene, ns))
+        .collect::<Result<Vec<_>, _>>()?;
+    let stream = QosProfile::publisher_default()
+        .reliability_reliable(WhenFull::DEFAULT)
+        .durability(Durability::Volatile)
+        .history(History::KeepLast { depth: 10 });
+    let latched = stream
+        .clone()
+        .durability(Durability::TransientLocal)
+        .history(History::KeepLast { depth: 1 });
+    let tf: Publisher<TFMessage> = publisher(&mut node, "/tf", stream.clone())?;
+    let clock: Publisher<Clock> = publisher(&mut node, "/clock", stream)?;
+    let diagnostics: Publisher<DiagnosticArray> = publisher(&mut node, "/diagnostics", latched)?;
+    for (scene, ns) in &config.robots {
+        eprintln!("robot {ns}: scene \"{}\"; sub-models:", scene.name);
+    }
+    for r in &robots {
+        eprint!("{}", r.sim.submodels());
+    }
+    let dt = robots
+        .iter()
+        .map(|r| r.sim.dt_s())
+        .fold(f64::INFINITY, f64::min);
+    let (mut state, mut body, mut clock_due, mut diag) = (
+        Every::new(config.rates.state_hz),
+        Every::new(config.rates.body_hz),
+        Every::new(config.rates.clock_hz),
+        Every::new(config.rates.diagnostics_hz),
+    );
+    let started = Instant::now();
+    let mut t = 0.0;
+    let mut last_line = Instant::now();
+    loop {
+        if clock_due.due(t) {
+            clock
+                .publish(convert::clock(t))
+                .map_err(|e| format!("/clock: {e:?}"))?;
+        }
+        if state.due(t) {
+            for r in &robots {
+                r.publish_state()?;
+            }
+            let transforms = robots
+                .iter()
+                .map(|r| convert::base_transform(&r.sim.observe(), WORLD_FRAME, &r.namespace))
+                .collect();
+            tf.publish(TFMessage { transforms })
+                .map_err(|e| format!("/tf: {e:?}"))?;
+        }
+        if body.due(t) {
+            for r in &robots {
+                r.publish_body()?;
+            }
+        }
+        let wall = started.elapsed().as_secs_f64();
+        if diag.due(t) {
+            diagnostics
+                .publish(DiagnosticArray {
+                    header: convert::header(t, ""),
+                    status: robots.iter().map(|r| r.status(wall)).collect(),
+                })
+                .map_err(|e| format!("/diagnostics: {e:?}"))?;
+        }
+        if last_line.elapsed() >= Duration::from_secs(5) {
+            last_line = Instant::now();
+            eprintln!(
+                "t = {t:.1} s sim, real-time factor {:.2}",
+                t / wall.max(1e-9)
+            );
+        }
+        if stop.load(Ordering::SeqCst) || config.duration_s.is_some_and(|d| t + 0.5 * dt >= d) {
+            break;
+        }
+        for r in &mut robots {
+            r.take_commands();
+        }
+        t += dt;
+        for r in &mut robots {
+            while r.sim.time_s() + 0.5 * r.sim.dt_s() <= t {
+                r.sim.step()?;
+            }
+        }
+        if let Pacing::RealTime(factor) = config.pacing {
+            let target = Duration::from_secs_f64(t / factor);
+            if let Some(wait) = target.checked_sub(started.elapsed()) {
+                std::thread::sleep(wait);
+            }
+        }
+    }
+    let wall = started.elapsed().as_secs_f64();
+    eprintln!(
+        "stopped at t = {t:.3} s sim after {wall:.3} s wall (real-time factor {:.2})",
+        t / wall.max(1e-9)
+    );
+    for r in &robots {
+        eprintln!(
+            "robot {}: {} command(s) accepted, {} rejected",
+            r.namespace, r.accepted, r.rejected
+        );
+    }
+    Ok(())
+}
