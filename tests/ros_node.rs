@@ -1,0 +1,250 @@
+//! `gelsim node` against an independent DDS peer (PyPI `cyclonedds`, tests/ros_peer/):
+//! two walkers in two namespaces driven by field commands from the peer, bad commands
+//! rejected and counted, every output topic received.
+#[path = "common/python_env.rs"]
+mod python_env;
+
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+const CYCLONEDDS: &str = "cyclonedds==11.0.1";
+/// Sim time the node runs, s, and its pacing (real-time factor).
+const SIM_S: f64 = 40.0;
+const RATE: f64 = 4.0;
+/// Walking is measured from here (the commands land within the first wall second, i.e.
+/// by 4 s of sim time; the gait then needs ~10 s to settle), s.
+const MEASURE_FROM_S: f64 = 15.0;
+
+fn scratch() -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("gelsim-ros-node-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// A shipped scene with its field removed: the field comes from the peer.
+fn fieldless(name: &str, dir: &Path) -> PathBuf {
+    let path = format!("{}/launch_configs/{name}.yaml", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(path).unwrap();
+    let (start, end) = (
+        text.find("\nfield:").unwrap(),
+        text.find("\nenvironment:").unwrap(),
+    );
+    let out = dir.join(format!("{name}.yaml"));
+    std::fs::write(&out, format!("{}{}", &text[..start], &text[end..])).unwrap();
+    out
+}
+
+/// A DDS domain for this run (another run on the machine most likely picks another).
+fn domain() -> u32 {
+    1 + std::process::id() % 200
+}
+
+fn peer(python: &Path, domain: u32, ns: &str, args: &[&str], out: &Path) -> Child {
+    Command::new(python)
+        .arg(Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/ros_peer/peer.py"))
+        .args(["--domain", &domain.to_string(), "--ns", ns])
+        .args(["--seconds", &(SIM_S / RATE + 4.0).to_string()])
+        .args(args)
+        .arg("--out")
+        .arg(out)
+        .spawn()
+        .unwrap()
+}
+
+fn finish(mut child: Child, what: &str, limit: Duration) -> std::process::ExitStatus {
+    let started = Instant::now();
+    loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            return status;
+        }
+        if started.elapsed() > limit {
+            let _ = child.kill();
+            panic!("{what} did not finish within {limit:?}");
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+}
+
+fn read(path: &Path) -> Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+/// (stamp, x) of every pose sample.
+fn pose_x(result: &Value, ns: &str) -> Vec<(f64, f64)> {
+    result["topics"][format!("rt{ns}/pose")]["samples"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| {
+            (
+                s["stamp_s"].as_f64().unwrap(),
+                s["data"]["pose"]["position"]["x"].as_f64().unwrap(),
+            )
+        })
+        .collect()
+}
+
+/// Centroid displacement along x from MEASURE_FROM_S to the last sample, m.
+fn walked(samples: &[(f64, f64)]) -> f64 {
+    let first = samples.iter().find(|(t, _)| *t >= MEASURE_FROM_S).unwrap();
+    let last = samples.last().unwrap();
+    assert!(
+        last.0 > SIM_S - 1.0,
+        "pose samples up to the end: {}",
+        last.0
+    );
+    last.1 - first.1
+}
+
+/// Magnitude of the field the robot reports in its last body_state, T.
+fn reported_field(result: &Value, ns: &str) -> f64 {
+    let samples = result["topics"][format!("rt{ns}/body_state")]["samples"]
+        .as_array()
+        .unwrap();
+    let last = &samples.last().unwrap()["data"]["field_t"];
+    ["x", "y", "z"]
+        .iter()
+        .map(|k| last[k].as_f64().unwrap().powi(2))
+        .sum::<f64>()
+        .sqrt()
+}
+
+/// The last diagnostics value `key` for robot `ns`.
+fn diagnostic(result: &Value, ns: &str, key: &str) -> String {
+    let samples = result["topics"]["rt/diagnostics"]["samples"]
+        .as_array()
+        .unwrap();
+    let status = samples.last().unwrap()["data"]["status"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|s| s["hardware_id"] == ns)
+        .unwrap_or_else(|| panic!("no diagnostics for {ns}"))
+        .clone();
+    status["values"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|kv| kv["key"] == key)
+        .unwrap()["value"]
+        .as_str()
+        .unwrap()
+        .to_string()
+}
+
+#[test]
+fn peer_drives_two_walkers_and_bad_commands_are_counted() {
+    let python = python_env::python_with(&[CYCLONEDDS]);
+    let dir = scratch();
+    let lit = fieldless("walker_floor_lit", &dir);
+    let dark = fieldless("walker_floor_dark", &dir);
+    let d = domain();
+    let rotating = |mt: f64| {
+        format!(
+            r#"{{"field": {{"kind": "ROTATING", "amplitude_t": {}, "frequency_hz": 0.7,
+               "basis_u": [0, 0, 1], "basis_v": [1, 0, 0], "sense": 1}}}}"#,
+            mt * 1e-3
+        )
+    };
+    let (lit_out, dark_out, bad_out) = (
+        dir.join("lit.json"),
+        dir.join("dark.json"),
+        dir.join("bad.json"),
+    );
+    // Each namespace gets its own field (14.5 and 14.0 mT): each robot must report its own.
+    let peers = [
+        peer(&python, d, "/lit", &["--field", &rotating(14.5)], &lit_out),
+        peer(
+            &python,
+            d,
+            "/dark",
+            &["--field", &rotating(14.0)],
+            &dark_out,
+        ),
+        // Malformed and absurd commands for /lit: NaN intensity, a 50 T raw field, a
+        // sample too short for its type.
+        peer(
+            &python,
+            d,
+            "/lit",
+            &[
+                "--light",
+                r#"{"source": "bottom", "intensity_w_per_m2": NaN}"#,
+                "--magnetic-field",
+                "50,0,0",
+                "--truncated-field",
+            ],
+            &bad_out,
+        ),
+    ];
+    std::thread::sleep(Duration::from_millis(500));
+    let node = Command::new(env!("CARGO_BIN_EXE_gelsim"))
+        .arg("node")
+        .args([&lit, &dark])
+        .args(["--namespace", "lit", "--namespace", "dark"])
+        .args(["--rate", &RATE.to_string(), "--domain-id", &d.to_string()])
+        .args(["--duration", &SIM_S.to_string()])
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let output = node.wait_with_output().unwrap();
+    let log = String::from_utf8_lossy(&output.stderr);
+    assert!(output.status.success(), "node failed:\n{log}");
+    for (p, what) in peers.into_iter().zip(["lit peer", "dark peer", "bad peer"]) {
+        assert!(
+            finish(p, what, Duration::from_secs(60)).success(),
+            "{what} failed"
+        );
+    }
+    let (lit_r, dark_r, bad_r) = (read(&lit_out), read(&dark_out), read(&bad_out));
+    // Every output topic reached the peer.
+    for topic in [
+        "rt/lit/pose",
+        "rt/lit/leg_span",
+        "rt/lit/body_state",
+        "rt/tf",
+        "rt/clock",
+        "rt/diagnostics",
+    ] {
+        let n = lit_r["topics"][topic]["count"].as_u64().unwrap();
+        assert!(n > 0, "{topic}: no samples");
+    }
+    // Namespaces are separate: each robot runs the field sent to it.
+    let (b_lit, b_dark) = (
+        reported_field(&lit_r, "/lit"),
+        reported_field(&dark_r, "/dark"),
+    );
+    assert!((b_lit - 0.0145).abs() < 1e-12, "/lit field {b_lit}");
+    assert!((b_dark - 0.014).abs() < 1e-12, "/dark field {b_dark}");
+    // Driven this way, the lit walker walks and the flat one does not (tests/walker.rs:
+    // ≈ 15 µm/s lit, < 1 nm/s flat).
+    let (w_lit, w_dark) = (
+        walked(&pose_x(&lit_r, "/lit")),
+        walked(&pose_x(&dark_r, "/dark")),
+    );
+    eprintln!(
+        "walked from {MEASURE_FROM_S} s: lit {:.1} µm, dark {:.3} µm",
+        1e6 * w_lit,
+        1e6 * w_dark
+    );
+    assert!(w_lit > 0.1e-3, "lit walker walked {w_lit} m");
+    assert!(w_dark.abs() < 1e-6, "dark walker moved {w_dark} m");
+    // The bad commands were rejected, counted, and did not stop anything.
+    let rejected: u64 = diagnostic(&bad_r, "/lit", "rejected_commands")
+        .parse()
+        .unwrap();
+    eprintln!("/lit rejected {rejected} command(s); node log:\n{log}");
+    assert!(rejected >= 3, "rejected {rejected}; node log:\n{log}");
+    assert_eq!(
+        diagnostic(&dark_r, "/dark", "rejected_commands"),
+        "0",
+        "bad commands went to /lit only"
+    );
+    assert!(
+        log.contains("intensity_w_per_m2"),
+        "the warning names the field:\n{log}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
