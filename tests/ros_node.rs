@@ -37,8 +37,10 @@ fn fieldless(name: &str, dir: &Path) -> PathBuf {
 }
 
 /// A DDS domain for this run (another run on the machine most likely picks another).
-fn domain() -> u32 {
-    1 + std::process::id() % 200
+/// `slot` 0 or 1 gives 1–45 or 46–90: disjoint from each other and from the peer
+/// self-test's 100–219, since all share /tf, /clock and /diagnostics.
+fn domain(slot: u32) -> u32 {
+    1 + 45 * slot + std::process::id() % 45
 }
 
 fn peer(python: &Path, domain: u32, ns: &str, args: &[&str], out: &Path) -> Child {
@@ -140,7 +142,7 @@ fn peer_drives_two_walkers_and_bad_commands_are_counted() {
     let dir = scratch();
     let lit = fieldless("walker_floor_lit", &dir);
     let dark = fieldless("walker_floor_dark", &dir);
-    let d = domain();
+    let d = domain(0);
     let rotating = |mt: f64| {
         format!(
             r#"{{"field": {{"kind": "ROTATING", "amplitude_t": {}, "frequency_hz": 0.7,
@@ -246,5 +248,58 @@ fn peer_drives_two_walkers_and_bad_commands_are_counted() {
         log.contains("intensity_w_per_m2"),
         "the warning names the field:\n{log}"
     );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// A subscriber that joins late gets the current state: body_state published every 5 s
+/// of sim time reaches a peer that joins between two publications.
+#[test]
+fn a_late_subscriber_gets_the_current_state() {
+    let python = python_env::python_with(&[CYCLONEDDS]);
+    let dir = scratch().join("late");
+    std::fs::create_dir_all(&dir).unwrap();
+    let scene = fieldless("walker_floor_dark", &dir);
+    let d = domain(1);
+    let node = Command::new(env!("CARGO_BIN_EXE_gelsim"))
+        .arg("node")
+        .arg(&scene)
+        .args([
+            "--namespace",
+            "late",
+            "--rate",
+            "1",
+            "--domain-id",
+            &d.to_string(),
+        ])
+        .args(["--duration", "4.5", "--body-hz", "0.2"])
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    // body_state goes out at t = 0 only (the next one would be at 5 s); join at ~1.5 s.
+    std::thread::sleep(Duration::from_millis(1500));
+    let out = dir.join("late.json");
+    let late = Command::new(&python)
+        .arg(Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/ros_peer/peer.py"))
+        .args([
+            "--domain",
+            &d.to_string(),
+            "--ns",
+            "/late",
+            "--seconds",
+            "1.5",
+            "--late-joiner",
+        ])
+        .arg("--out")
+        .arg(&out)
+        .status()
+        .unwrap();
+    assert!(late.success());
+    assert!(finish(node, "node", Duration::from_secs(30)).success());
+    let r = read(&out);
+    let samples = r["topics"]["rt/late/body_state"]["samples"]
+        .as_array()
+        .unwrap();
+    assert_eq!(samples.len(), 1, "exactly the latched t = 0 body_state");
+    assert_eq!(samples[0]["stamp_s"].as_f64().unwrap(), 0.0);
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -136,15 +136,16 @@ def writer_qos():
     )
 
 
-def reader_qos():
+def reader_qos(late_joiner=False):
     """Node outputs: reliable + volatile (matches reliable writers of any durability),
-    keep-all so nothing is lost between polls, XCDR1."""
+    keep-all so nothing is lost between polls, XCDR1. A late joiner asks for
+    transient-local durability: the writers' history is delivered on match."""
     from cyclonedds.core import Policy, Qos
     from cyclonedds.util import duration
 
     return Qos(
         Policy.Reliability.Reliable(max_blocking_time=duration(seconds=1)),
-        Policy.Durability.Volatile,
+        Policy.Durability.TransientLocal if late_joiner else Policy.Durability.Volatile,
         Policy.History.KeepAll,
         xcdr1_qos_policy(),
     )
@@ -347,7 +348,7 @@ def run(args) -> dict:
     readers = []
     for name, idl_type in subscriptions(args.ns):
         topic = Topic(participant, name, idl_type)
-        reader = DataReader(participant, topic, qos=reader_qos())
+        reader = DataReader(participant, topic, qos=reader_qos(args.late_joiner))
         entry = {"type": typename_of(idl_type), "count": 0, "matched_writers": 0, "samples": []}
         result["topics"][name] = entry
         readers.append((name, reader, entry))
@@ -465,6 +466,8 @@ def parse_args(argv=None):
     parser.add_argument("--cyclonedds-uri", help="Cyclone config (default: loopback only)")
     parser.add_argument("--max-participants", type=int, default=20,
                         help="unicast discovery probes participant indices 0..N (default 20)")
+    parser.add_argument("--late-joiner", action="store_true",
+                        help="subscribe transient-local: receive the samples published before joining")
     parser.add_argument("--out", required=True, help="result JSON path")
     return parser.parse_args(argv)
 
