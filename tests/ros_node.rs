@@ -213,6 +213,23 @@ fn peer_drives_two_walkers_and_bad_commands_are_counted() {
         let n = lit_r["topics"][topic]["count"].as_u64().unwrap();
         assert!(n > 0, "{topic}: no samples");
     }
+    // The body as RViz draws it: one cube per piece (hub + 4 limbs × 6), sized like it.
+    let markers = &lit_r["topics"]["rt/lit/markers"]["samples"]
+        .as_array()
+        .unwrap()
+        .last()
+        .unwrap()["data"]["markers"];
+    let markers = markers.as_array().unwrap();
+    assert_eq!(markers.len(), 25);
+    assert!(
+        markers
+            .iter()
+            .all(|m| m["type"] == 1 && m["header"]["frame_id"] == "world")
+    );
+    assert!(
+        (markers[0]["scale"]["z"].as_f64().unwrap() - 0.0005).abs() < 1e-12,
+        "sheet thickness"
+    );
     // Namespaces are separate: each robot runs the field sent to it.
     let (b_lit, b_dark) = (
         reported_field(&lit_r, "/lit"),

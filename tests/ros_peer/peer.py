@@ -275,6 +275,7 @@ def subscriptions(ns: str):
         (topic_name(ns, "pose"), t.PoseStamped),
         (topic_name(ns, "leg_span"), t.LegSpan),
         (topic_name(ns, "body_state"), t.BodyState),
+        (topic_name(ns, "markers"), t.MarkerArray),
         ("rt/tf", t.TFMessage),
         ("rt/clock", t.Clock),
         ("rt/diagnostics", t.DiagnosticArray),

@@ -24,7 +24,17 @@ from dataclasses import field as _f
 
 from cyclonedds.idl import IdlStruct
 from cyclonedds.idl import annotations as annotate
-from cyclonedds.idl.types import array, byte, float64, int8, int32, sequence, uint8, uint32
+from cyclonedds.idl.types import (
+    array,
+    byte,
+    float32,
+    float64,
+    int8,
+    int32,
+    sequence,
+    uint8,
+    uint32,
+)
 
 
 def _ros(cls):
@@ -270,6 +280,77 @@ class TruncatedFieldCommand(IdlStruct, typename="gelsim_msgs::msg::dds_::FieldCo
     kind: uint8 = 0
 
 
+# --- visualization_msgs (ROS 2 Jazzy; Humble has the same fields) --------------------
+
+
+@_ros
+@dataclass
+class Duration(IdlStruct, typename="builtin_interfaces::msg::dds_::Duration_"):
+    sec: int32 = 0
+    nanosec: uint32 = 0
+
+
+@_ros
+@dataclass
+class ColorRGBA(IdlStruct, typename="std_msgs::msg::dds_::ColorRGBA_"):
+    r: float32 = 0.0
+    g: float32 = 0.0
+    b: float32 = 0.0
+    a: float32 = 0.0
+
+
+@_ros
+@dataclass
+class CompressedImage(IdlStruct, typename="sensor_msgs::msg::dds_::CompressedImage_"):
+    header: Header = _f(default_factory=Header)
+    format: str = ""
+    data: sequence[uint8] = _f(default_factory=list)
+
+
+@_ros
+@dataclass
+class UVCoordinate(IdlStruct, typename="visualization_msgs::msg::dds_::UVCoordinate_"):
+    u: float32 = 0.0
+    v: float32 = 0.0
+
+
+@_ros
+@dataclass
+class MeshFile(IdlStruct, typename="visualization_msgs::msg::dds_::MeshFile_"):
+    filename: str = ""
+    data: sequence[uint8] = _f(default_factory=list)
+
+
+@_ros
+@dataclass
+class Marker(IdlStruct, typename="visualization_msgs::msg::dds_::Marker_"):
+    header: Header = _f(default_factory=Header)
+    ns: str = ""
+    id: int32 = 0
+    type: int32 = 0
+    action: int32 = 0
+    pose: Pose = _f(default_factory=Pose)
+    scale: Vector3 = _f(default_factory=Vector3)
+    color: ColorRGBA = _f(default_factory=ColorRGBA)
+    lifetime: Duration = _f(default_factory=Duration)
+    frame_locked: bool = False
+    points: sequence[Point] = _f(default_factory=list)
+    colors: sequence[ColorRGBA] = _f(default_factory=list)
+    texture_resource: str = ""
+    texture: CompressedImage = _f(default_factory=CompressedImage)
+    uv_coordinates: sequence[UVCoordinate] = _f(default_factory=list)
+    text: str = ""
+    mesh_resource: str = ""
+    mesh_file: MeshFile = _f(default_factory=MeshFile)
+    mesh_use_embedded_materials: bool = False
+
+
+@_ros
+@dataclass
+class MarkerArray(IdlStruct, typename="visualization_msgs::msg::dds_::MarkerArray_"):
+    markers: sequence[Marker] = _f(default_factory=list)
+
+
 ALL_TYPES = [
     Time,
     Header,
@@ -292,6 +373,13 @@ ALL_TYPES = [
     LegSpan,
     LimbState,
     BodyState,
+    Duration,
+    ColorRGBA,
+    CompressedImage,
+    UVCoordinate,
+    MeshFile,
+    Marker,
+    MarkerArray,
 ]
 
 
