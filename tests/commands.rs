@@ -129,3 +129,28 @@ fn commands_the_scene_cannot_model_are_refused() {
     assert!(matches!(err, CommandError::Unavailable(_)));
     assert!(err.to_string().contains("models.magnetics"), "{err}");
 }
+
+/// A light command acts the same whenever it lands: a rest shape frozen in the dark does
+/// not replay the chemistry steps it skipped.
+#[test]
+fn a_light_command_acts_the_same_whenever_it_arrives() {
+    let after_command = |at_s: f64| {
+        let mut sim = commanded();
+        sim.run_until(at_s, |_| {}).unwrap();
+        sim.apply(Command::Light(Light::new(
+            "bottom",
+            [0.0, 0.0, 1.0],
+            960.0,
+            None,
+        )))
+        .unwrap();
+        sim.run_until(at_s + 0.5, |_| {}).unwrap();
+        (
+            sim.observe().mean_sp_fraction,
+            sim.rest_shapes()[4].curvature_per_m,
+        )
+    };
+    let (early, late) = (after_command(1.0), after_command(20.0));
+    // Same exposure (0.5 s, 5 chemistry steps) from the same dark state.
+    assert_eq!(early, late, "{early:?} vs {late:?}");
+}

@@ -533,3 +533,15 @@ fn zero_oscillation_axis_and_extra_keys_on_off() {
         ],
     );
 }
+
+#[test]
+fn pre_exposure_is_bounded_by_its_number_of_chemistry_steps() {
+    // 1e6 chemistry steps at the scene's 0.1 s: at most 1e5 s; at 0.001 s, at most 1000 s.
+    let text = edit("chemistry_dt_s: 0.1", "chemistry_dt_s: 0.001")
+        .replace("solver:", "initial: {pre_exposure_s: 2000}\nsolver:");
+    assert_eq!(
+        error(&text),
+        "initial.pre_exposure_s = 2000: must be in [0, 1000] s (at most 1e6 steps of \
+         solver.chemistry_dt_s)"
+    );
+}

@@ -1,4 +1,4 @@
-//! Command-line adapter: `gelsim run` and `gelsim check`.
+//! Command-line adapter: `gelsim run`, `gelsim check` and `gelsim node`.
 
 mod node;
 mod progress;

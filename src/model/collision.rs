@@ -325,10 +325,10 @@ impl CollisionWorld {
                             .normal
                             .dot(&(config.position_m[piece] - partner_world))
                             - 0.5 * seg.thickness_m * point.normal.dot(&face_normal).abs();
-                        // Each of a face's (up to four) corner contacts carries a quarter
-                        // of its film.
+                        // The manifold's points share the face's film.
                         point.squeeze_n_s_per_m =
-                            0.25 * face_damping_n_s_per_m(mu, lengths_m[piece], seg.width_m, film);
+                            face_damping_n_s_per_m(mu, lengths_m[piece], seg.width_m, film)
+                                / manifold.points.len() as f64;
                     }
                     out.push(point);
                 }

@@ -124,10 +124,10 @@ impl ContactPoint {
     /// Energy and derivatives at the trial pose (`position_m`, `orientation`) for a step
     /// of `dt_s` that started at (`start_position_m`, `start_orientation`).
     ///
-    /// For a piece–piece contact the coupling block between the two pieces is replaced by
-    /// doubling each diagonal block: [[A, −A], [−A, A]] ≼ 2·diag(A, A), so the Newton
-    /// matrix keeps the body's tree structure and stays an upper bound (a descent direction
-    /// for the line search).
+    /// For a piece–piece contact the coupling blocks between the two pieces are dropped and
+    /// each diagonal block doubled: with H ⪰ 0 the exact block [[JaᵀHJa, −JaᵀHJb],
+    /// [−JbᵀHJa, JbᵀHJb]] ≼ 2·diag(JaᵀHJa, JbᵀHJb), so the Newton matrix keeps the body's
+    /// tree structure and stays an upper bound (a descent direction for the line search).
     #[allow(clippy::too_many_arguments)]
     pub fn evaluate(
         &self,
@@ -199,7 +199,10 @@ impl ContactPoint {
             grad_b: Vector6::zeros(),
             hess_b: Matrix6::zeros(),
         };
-        if !derivatives || energy == 0.0 {
+        // A term can have zero energy and gradient but a Hessian (no slip yet, no opening
+        // yet): only a contact with no active term contributes nothing.
+        let active = gap < 0.0 || self.squeeze_n_s_per_m > 0.0 || bound > 0.0;
+        if !derivatives || !active {
             return term;
         }
         let share = if arm_b.is_some() { 2.0 } else { 1.0 };

@@ -1,5 +1,5 @@
 //! The body as RViz/Foxglove draw it: one CUBE marker per rigid piece, coloured by its
-//! rest curvature (blue flat → red at 1/thickness... capped), plus the floor.
+//! rest curvature (blue when flat, red from 500 1/m up).
 
 use super::messages::{ColorRGBA, Header, Marker, MarkerArray, Pose, Quaternion, Vector3};
 use crate::sim::Simulation;

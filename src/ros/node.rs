@@ -128,6 +128,8 @@ struct Robot {
     magnetic_field: Subscription<MagneticField>,
     accepted: u64,
     rejected: u64,
+    /// `rejected` at the last diagnostics message.
+    rejected_reported: u64,
     last_rejection: String,
 }
 
@@ -150,6 +152,7 @@ impl Robot {
             magnetic_field: subscription(node, &topic("magnetic_field"))?,
             accepted: 0,
             rejected: 0,
+            rejected_reported: 0,
             last_rejection: String::new(),
         })
     }
@@ -212,17 +215,21 @@ impl Robot {
         Ok(())
     }
 
-    fn status(&self, wall_s: f64) -> DiagnosticStatus {
+    /// Diagnostics: WARN while commands were rejected since the last report, OK otherwise
+    /// (the totals are values).
+    fn status(&mut self, wall_s: f64) -> DiagnosticStatus {
         let h = self.sim.health();
         let rtf = self.sim.time_s() / wall_s.max(1e-9);
         let value = |key: &str, v: String| KeyValue {
             key: key.into(),
             value: v,
         };
-        let (level, message) = if self.rejected > 0 {
+        let recent = self.rejected - self.rejected_reported;
+        self.rejected_reported = self.rejected;
+        let (level, message) = if recent > 0 {
             (
                 DiagnosticStatus::WARN,
-                format!("{} command(s) rejected", self.rejected),
+                format!("{recent} command(s) rejected since the last report"),
             )
         } else {
             (DiagnosticStatus::OK, "running".to_string())
@@ -325,6 +332,9 @@ pub fn run(config: &NodeConfig) -> Result<(), Box<dyn Error>> {
     for r in &robots {
         eprint!("{}", r.sim.submodels());
     }
+    // The node ticks at the smallest robot step; a robot with a longer step advances
+    // whenever its next step ends by the tick, so its stamps may lead /clock by up to half
+    // its step unless the steps are integer multiples of each other.
     let dt = robots
         .iter()
         .map(|r| r.sim.dt_s())
@@ -365,7 +375,7 @@ pub fn run(config: &NodeConfig) -> Result<(), Box<dyn Error>> {
             diagnostics
                 .publish(DiagnosticArray {
                     header: convert::header(t, ""),
-                    status: robots.iter().map(|r| r.status(wall)).collect(),
+                    status: robots.iter_mut().map(|r| r.status(wall)).collect(),
                 })
                 .map_err(|e| format!("/diagnostics: {e:?}"))?;
         }

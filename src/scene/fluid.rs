@@ -92,8 +92,9 @@ pub struct BubbleSpec {
     /// middle piece).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub segment: Option<u32>,
-    /// Attachment point in the piece frame, m, each |x| <= 1; default the centre of the
-    /// top face (0, 0, thickness/2).
+    /// Attachment point in the piece frame, m, each |x| <= 1; default the top of the
+    /// body's middle: (0, 0, thickness/2) on the default piece, except for a strip with an
+    /// even piece count, where it is the root end of piece n/2 (the strip's midpoint).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub offset_m: Option<[f64; 3]>,
 }

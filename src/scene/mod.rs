@@ -220,7 +220,9 @@ impl Scene {
                 c.within("bubble", |c| bubble.check(c, pieces, wet));
             }
         });
-        c.within("initial", |c| self.initial.check(c));
+        let chemistry_dt =
+            Some(self.solver.chemistry_dt_s).filter(|dt| dt.is_finite() && *dt > 0.0);
+        c.within("initial", |c| self.initial.check(c, chemistry_dt));
         let thickness_m = thickness_ok.then(|| self.robot.thickness_m());
         c.within("solver", |c| self.solver.check(c, thickness_m));
         let violations = c.finish();

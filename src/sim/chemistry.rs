@@ -30,6 +30,21 @@ pub struct Chemistry {
     modulus: Vec<f64>,
     /// Sim time at which the rest shape froze, s (`None` while it still evolves).
     frozen_at_s: Option<f64>,
+    /// Top-face normal of every piece when it froze: the light each face gets depends on
+    /// it, so a body that turns wakes the chemistry.
+    frozen_normals: Vec<Vector3<f64>>,
+}
+
+/// A frozen rest shape wakes when a piece's face normal has turned by more than this, rad
+/// (the incident flux ∝ n·d then changes by at most this fraction of the intensity).
+const FROZEN_TURN_RAD: f64 = 1e-3;
+
+fn face_normals(config: &Configuration) -> Vec<Vector3<f64>> {
+    config
+        .orientation
+        .iter()
+        .map(|q| q * Vector3::z())
+        .collect()
 }
 
 /// The rest shape counts as settled when, under constant light, no piece's rest strain
@@ -62,6 +77,7 @@ impl Chemistry {
             log_strain: vec![0.0; layers],
             modulus: vec![0.0; layers],
             frozen_at_s: None,
+            frozen_normals: Vec::new(),
         }
     }
 
@@ -82,9 +98,12 @@ impl Chemistry {
         }
     }
 
-    /// Resume after a change of the lights (a frozen rest shape may evolve again).
-    pub fn wake(&mut self) {
-        self.frozen_at_s = None;
+    /// Resume at sim time `t_s` after a change of the drive (a frozen rest shape may
+    /// evolve again); the next chemistry step is due at once, then on its usual period.
+    pub fn wake(&mut self, t_s: f64) {
+        if self.frozen_at_s.take().is_some() {
+            self.next_s = t_s;
+        }
     }
 
     /// Sim time at which the rest shape froze (swelling settled under constant light).
@@ -113,6 +132,9 @@ impl Chemistry {
         lights: &[LightSource],
         config: &Configuration,
     ) -> bool {
+        if self.frozen_at_s.is_some() && self.turned_since_freeze(config) {
+            self.wake(t_s);
+        }
         if self.frozen_at_s.is_some() || t_s + 1e-12 < self.next_s {
             return false;
         }
@@ -125,8 +147,17 @@ impl Chemistry {
         // A step changes the rest state by (target − state)(1 − e^{−dt/τ}).
         if constant_light && largest_change < SETTLED_STRAIN * (1.0 - keep) {
             self.frozen_at_s = Some(t_s);
+            self.frozen_normals = face_normals(config);
         }
         self.swelling.is_some()
+    }
+
+    /// Whether any piece has turned since the rest shape froze.
+    fn turned_since_freeze(&self, config: &Configuration) -> bool {
+        face_normals(config)
+            .iter()
+            .zip(&self.frozen_normals)
+            .any(|(n, n0)| (n - n0).norm() > FROZEN_TURN_RAD)
     }
 
     /// One chemistry step with the lights at `t_s`; returns the largest change of a rest

@@ -341,12 +341,12 @@ impl Simulation {
             Command::Light(light) => {
                 let Some(chem) = &mut self.chemistry else {
                     return Err(CommandError::Unavailable(
-                        "light: photochemistry is off in this scene; name the light in the \
-                         scene's lights (any intensity) or set models.photochemistry: on"
+                        "light: photochemistry is off in this scene (it has no light source \
+                         and no lit start); set models.photochemistry: on"
                             .into(),
                     ));
                 };
-                chem.wake();
+                chem.wake(self.time_s);
                 let source = build::light_source(&light);
                 match self.lights.iter_mut().find(|l| l.name == source.name) {
                     Some(existing) => *existing = source,
