@@ -4,6 +4,7 @@
 //! `sim` (stepper, sub-model choice, observations) → adapters (`cli`).
 pub mod cli;
 pub mod model;
+pub mod record;
 pub mod ros;
 pub mod scene;
 pub mod sim;

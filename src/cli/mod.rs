@@ -35,6 +35,14 @@ enum Command {
         /// Sim time between trace rows, s.
         #[arg(long, default_value_t = 0.1)]
         trace_interval: f64,
+        /// Record every observation to this MCAP file (ROS 2 layout: ros2msg schemas,
+        /// CDR payloads; the scene attached). Ctrl-C finishes the file and stops.
+        #[arg(long)]
+        record: Option<PathBuf>,
+        /// Recording rate of pose, leg_span, /tf, /clock and applied_field, Hz of sim
+        /// time (body_state and markers at a fifth of it, at most 10 Hz).
+        #[arg(long, default_value_t = 50.0)]
+        record_hz: f64,
     },
     /// Run scenes as a ROS 2 node: publish pose, leg span, body state, markers, /tf,
     /// /clock and /diagnostics; take light and field commands.
@@ -78,11 +86,14 @@ pub fn main() -> ExitCode {
             out,
             trace,
             trace_interval,
+            record,
+            record_hz,
         } => run::run(
             &scene,
             duration,
             out.as_deref(),
             trace.as_deref().map(|p| (p, trace_interval)),
+            record.as_deref().map(|p| (p, record_hz)),
         ),
         Command::Check { scene } => run::check(&scene),
         Command::Node {

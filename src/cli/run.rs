@@ -2,6 +2,7 @@
 
 use super::progress::Progress;
 use super::trace::Trace;
+use crate::record::{self, Rates, RecordSummary};
 use crate::scene::Scene;
 use crate::sim::observation::Observation;
 use crate::sim::submodels::SubModels;
@@ -9,6 +10,8 @@ use crate::sim::{Simulation, SolverHealth};
 use serde::Serialize;
 use std::error::Error;
 use std::path::Path;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 /// What `gelsim run` reports.
@@ -30,6 +33,9 @@ pub struct Summary {
     pub solver: SolverHealth,
     /// Sim time at which the rest shape froze (swelling settled under constant light), s.
     pub rest_shape_frozen_at_s: Option<f64>,
+    /// The MCAP recording, if one was made.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub recording: Option<RecordSummary>,
 }
 
 fn load(path: &Path) -> Result<(Scene, Simulation), Box<dyn Error>> {
@@ -54,12 +60,24 @@ pub fn check(path: &Path) -> Result<(), Box<dyn Error>> {
     Ok(())
 }
 
-/// Run headless and print the summary; `trace` = (CSV path, interval in s).
+/// The namespace of a recorded `gelsim run`: `/<scene file stem>`, as `gelsim node` names
+/// a robot by default.
+fn run_namespace(path: &Path) -> String {
+    format!(
+        "/{}",
+        path.file_stem()
+            .map_or("robot".into(), |s| s.to_string_lossy())
+    )
+}
+
+/// Run headless and print the summary; `trace` = (CSV path, interval in s), `record` =
+/// (MCAP path, state-topic rate in Hz of sim time).
 pub fn run(
     path: &Path,
     duration: Option<f64>,
     out: Option<&Path>,
     trace: Option<(&Path, f64)>,
+    record: Option<(&Path, f64)>,
 ) -> Result<(), Box<dyn Error>> {
     let (scene, mut sim) = load(path)?;
     let duration_s = duration.unwrap_or(scene.duration_s);
@@ -67,6 +85,29 @@ pub fn run(
         return Err(
             format!("--duration = {duration_s}: must be a positive number of seconds").into(),
         );
+    }
+    if let Some((_, hz)) = record
+        && !(hz.is_finite() && hz > 0.0 && hz <= 10_000.0)
+    {
+        return Err(format!("--record-hz = {hz}: must be in (0, 10000] Hz").into());
+    }
+    // The recording file is created before anything runs: an unwritable path fails now.
+    let mut recording = match record {
+        Some((file, hz)) => Some(record::start_run(
+            file,
+            &scene,
+            path,
+            &sim,
+            &run_namespace(path),
+            &Rates::from_state_hz(hz),
+        )?),
+        None => None,
+    };
+    // While recording, SIGINT/SIGTERM end the run early and the file is finished cleanly.
+    let stop = Arc::new(AtomicBool::new(false));
+    if recording.is_some() {
+        let stop = stop.clone();
+        ctrlc::set_handler(move || stop.store(true, Ordering::SeqCst))?;
     }
     eprintln!(
         "scene \"{}\": {duration_s} s of sim time; sub-models:",
@@ -79,19 +120,34 @@ pub fn run(
     let mut progress = Progress::new(duration_s);
     let started = Instant::now();
     let mut trace_error = None;
-    let mut record = |sim: &Simulation| {
+    let mut record_error = None;
+    let mut observe = |sim: &Simulation| {
         if let Some(t) = &mut trace
             && t.due(sim.time_s())
             && let Err(e) = t.write(&sim.observe())
         {
             trace_error.get_or_insert(e);
         }
+        if let Some((rec, robot)) = &mut recording
+            && record_error.is_none()
+            && let Err(e) = robot.observe(rec, sim, started.elapsed().as_secs_f64())
+        {
+            record_error = Some(e);
+        }
     };
-    record(&sim);
-    let result = sim.run_until(duration_s, |sim| {
-        progress.update(sim.time_s());
-        record(sim);
-    });
+    observe(&sim);
+    let result = (|| {
+        while sim.time_s() + 0.5 * sim.dt_s() < duration_s {
+            sim.step()?;
+            progress.update(sim.time_s());
+            observe(&sim);
+            if stop.load(Ordering::SeqCst) {
+                eprintln!("interrupted at t = {:.3} s sim", sim.time_s());
+                break;
+            }
+        }
+        Ok::<(), crate::sim::SimError>(())
+    })();
     progress.finish();
     if let Some(e) = trace_error {
         return Err(format!("trace: {e}").into());
@@ -99,6 +155,11 @@ pub fn run(
     if let Some(t) = trace {
         t.finish()?;
     }
+    if let Some(e) = record_error {
+        return Err(e.into());
+    }
+    // A diverged run is still recorded up to the divergence.
+    let recording = recording.map(|(rec, _)| rec.finish()).transpose()?;
     result?;
     let wall = started.elapsed().as_secs_f64();
     let summary = Summary {
@@ -110,6 +171,7 @@ pub fn run(
         submodels: sim.submodels().clone(),
         solver: sim.health(),
         rest_shape_frozen_at_s: sim.rest_shape_frozen_at_s(),
+        recording,
     };
     print_summary(&summary);
     if let Some(out) = out {
@@ -167,4 +229,13 @@ fn print_summary(s: &Summary) {
         s.solver.unconverged_steps,
         s.solver.regularised_steps
     );
+    if let Some(r) = &s.recording {
+        println!(
+            "recording       {} ({} messages, {:.1} kB, {} flushes)",
+            r.path.display(),
+            r.messages.values().sum::<u64>(),
+            r.bytes as f64 / 1e3,
+            r.flushes
+        );
+    }
 }

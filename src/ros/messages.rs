@@ -22,6 +22,23 @@ use serde::{Deserialize, Serialize};
 pub trait RosType {
     /// The type as written in a `.msg` file, fully qualified (`pkg/Name`) for messages.
     fn ros_type() -> String;
+
+    /// Append the definition of every message type this type is or contains (itself
+    /// first, then its fields' types depth first), each once; primitives add nothing.
+    fn collect_definitions(_out: &mut Vec<Definition>) {}
+}
+
+/// One message type's definition: what a `.msg` file says, without comments.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Definition {
+    /// Interface package, e.g. `geometry_msgs`.
+    pub package: &'static str,
+    /// Message name, e.g. `PoseStamped`.
+    pub name: &'static str,
+    /// Fields in wire order: (name, fully qualified ROS type).
+    pub fields: Vec<(&'static str, String)>,
+    /// Constants: (name, ROS type, value as text).
+    pub constants: Vec<(&'static str, String, String)>,
 }
 
 macro_rules! primitive {
@@ -53,11 +70,19 @@ impl<T: RosType> RosType for Vec<T> {
     fn ros_type() -> String {
         format!("{}[]", T::ros_type())
     }
+
+    fn collect_definitions(out: &mut Vec<Definition>) {
+        T::collect_definitions(out);
+    }
 }
 
 impl<T: RosType, const N: usize> RosType for [T; N] {
     fn ros_type() -> String {
         format!("{}[{N}]", T::ros_type())
+    }
+
+    fn collect_definitions(out: &mut Vec<Definition>) {
+        T::collect_definitions(out);
     }
 }
 
@@ -138,6 +163,20 @@ macro_rules! ros_message {
         impl RosType for $name {
             fn ros_type() -> String {
                 format!("{}/{}", $pkg, stringify!($name))
+            }
+
+            fn collect_definitions(out: &mut Vec<Definition>) {
+                let name = stringify!($name);
+                if out.iter().any(|d| d.package == $pkg && d.name == name) {
+                    return;
+                }
+                out.push(Definition {
+                    package: $pkg,
+                    name,
+                    fields: <Self as RosMessage>::fields(),
+                    constants: <Self as RosMessage>::constants(),
+                });
+                $( <$fty as RosType>::collect_definitions(out); )*
             }
         }
 

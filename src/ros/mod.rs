@@ -1,6 +1,9 @@
-//! ROS 2 adapter: message types (`gelsim_msgs` and the standard ones), conversions to
-//! and from the sim's observation and commands, markers, and the node.
+//! ROS 2 adapter: message types (`gelsim_msgs` and the standard ones), their CDR form and
+//! `ros2msg` schema text, conversions to and from the sim's observation and commands,
+//! markers, and the node.
+pub mod cdr;
 pub mod convert;
 pub mod markers;
 pub mod messages;
 pub mod node;
+pub mod schema;

@@ -1,0 +1,398 @@
+//! MCAP recording adapter (DESIGN §2: depends on `sim`, never the reverse): every
+//! observation a run publishes and every command it receives, in the ROS 2 MCAP layout,
+//! with the scene attached and what is needed to reproduce the run in metadata.
+//!
+//! Topics of a robot with namespace `<ns>` (the same names, types and QoS as
+//! `gelsim node`, so a recording of `gelsim run` and one of the node read alike):
+//!
+//! | topic | type | when |
+//! | --- | --- | --- |
+//! | `<ns>/pose` | geometry_msgs/PoseStamped | state rate |
+//! | `<ns>/leg_span` | gelsim_msgs/LegSpan | state rate |
+//! | `/tf` | tf2_msgs/TFMessage (world → `<ns>/base_link`) | state rate |
+//! | `/clock` | rosgraph_msgs/Clock | state rate |
+//! | `<ns>/applied_field` | sensor_msgs/MagneticField (the field acting, T) | state rate |
+//! | `<ns>/body_state` | gelsim_msgs/BodyState | body rate |
+//! | `<ns>/markers` | visualization_msgs/MarkerArray | body rate |
+//! | `/diagnostics` | diagnostic_msgs/DiagnosticArray | 1 Hz |
+//! | `<ns>/light`, `<ns>/field`, `<ns>/magnetic_field` | the command as received | on receipt |
+//! | `<ns>/command_outcomes` | diagnostic_msgs/DiagnosticArray (OK / ERROR + reason) | per command |
+//!
+//! Inputs keep the topic they arrived on; the field the sim applies is an output on
+//! `<ns>/applied_field`, so the `<ns>/magnetic_field` command input and the observed
+//! field stay apart. Rates are in sim time; log time = publish time = sim time, ns.
+//!
+//! Metadata record `gelsim`: version, scene name and file, MD5 of the normalised scene
+//! YAML, active sub-models (and every decision with its reason), solver settings, rates.
+//! Attachment `scene.yaml`: the scene file as given.
+
+pub mod writer;
+
+use crate::ros::convert;
+use crate::ros::markers::body_markers;
+use crate::ros::messages::{
+    DiagnosticArray, DiagnosticStatus, KeyValue, RosMessage, TFMessage, TransformStamped,
+};
+use crate::ros::node::WORLD_FRAME;
+use crate::scene::Scene;
+use crate::sim::Simulation;
+use std::collections::BTreeMap;
+use std::path::Path;
+pub use writer::{FLUSH_EVERY, Qos, RecordError, RecordSummary, Recorder};
+
+/// Recording rates in sim time, Hz.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Rates {
+    /// `pose`, `leg_span`, `/tf`, `/clock`, `applied_field`.
+    pub state_hz: f64,
+    /// `body_state`, `markers`.
+    pub body_hz: f64,
+    /// `/diagnostics`.
+    pub diagnostics_hz: f64,
+}
+
+impl Default for Rates {
+    fn default() -> Self {
+        Rates {
+            state_hz: 50.0,
+            body_hz: 10.0,
+            diagnostics_hz: 1.0,
+        }
+    }
+}
+
+impl Rates {
+    /// `state_hz` for the state topics, a fifth of it (at most 10 Hz) for body state and
+    /// markers, 1 Hz for diagnostics.
+    pub fn from_state_hz(state_hz: f64) -> Self {
+        Rates {
+            state_hz,
+            body_hz: (state_hz / 5.0).min(10.0),
+            diagnostics_hz: 1.0,
+        }
+    }
+}
+
+/// A schedule of instants in sim time (the first at t = 0).
+#[derive(Debug, Clone)]
+pub struct Every {
+    period_s: f64,
+    next_s: f64,
+}
+
+impl Every {
+    /// Every `1 / rate_hz` seconds.
+    pub fn new(rate_hz: f64) -> Self {
+        Every {
+            period_s: 1.0 / rate_hz,
+            next_s: 0.0,
+        }
+    }
+
+    /// Whether an instant has come at `t_s` (then the next one is scheduled).
+    pub fn due(&mut self, t_s: f64) -> bool {
+        if t_s + 1e-9 < self.next_s {
+            return false;
+        }
+        while self.next_s <= t_s + 1e-9 {
+            self.next_s += self.period_s;
+        }
+        true
+    }
+}
+
+/// `<ns>/<leaf>` for a namespace `/walker` (or `walker`, `/walker/`).
+pub fn topic(ns: &str, leaf: &str) -> String {
+    let ns = ns.trim_matches('/');
+    if ns.is_empty() {
+        format!("/{leaf}")
+    } else {
+        format!("/{ns}/{leaf}")
+    }
+}
+
+/// Declare every topic of a robot in `ns` (so a reader sees them all, even those that
+/// never got a message, such as commands in a scripted run).
+pub fn declare_robot_topics(rec: &mut Recorder, ns: &str) -> Result<(), RecordError> {
+    use crate::ros::messages::{
+        BodyState, Clock, FieldCommand, LegSpan, LightCommand, MagneticField, MarkerArray,
+        PoseStamped,
+    };
+    rec.add_topic::<PoseStamped>(&topic(ns, "pose"), Qos::LATCHED)?;
+    rec.add_topic::<LegSpan>(&topic(ns, "leg_span"), Qos::LATCHED)?;
+    rec.add_topic::<BodyState>(&topic(ns, "body_state"), Qos::LATCHED)?;
+    rec.add_topic::<MarkerArray>(&topic(ns, "markers"), Qos::LATCHED)?;
+    rec.add_topic::<MagneticField>(&topic(ns, "applied_field"), Qos::LATCHED)?;
+    rec.add_topic::<TFMessage>("/tf", Qos::STREAM)?;
+    rec.add_topic::<Clock>("/clock", Qos::STREAM)?;
+    rec.add_topic::<DiagnosticArray>("/diagnostics", Qos::LATCHED)?;
+    rec.add_topic::<LightCommand>(&topic(ns, "light"), Qos::STREAM)?;
+    rec.add_topic::<FieldCommand>(&topic(ns, "field"), Qos::STREAM)?;
+    rec.add_topic::<MagneticField>(&topic(ns, "magnetic_field"), Qos::STREAM)?;
+    rec.add_topic::<DiagnosticArray>(&topic(ns, "command_outcomes"), Qos::STREAM)?;
+    Ok(())
+}
+
+/// The `gelsim` metadata record of one robot: what is needed to reproduce it.
+pub fn run_metadata(
+    scene: &Scene,
+    scene_file: Option<&Path>,
+    sim: &Simulation,
+    ns: &str,
+    rates: &Rates,
+) -> BTreeMap<String, String> {
+    let normalised = scene.to_yaml();
+    let submodels = sim.submodels();
+    let active: Vec<&str> = submodels
+        .all()
+        .iter()
+        .filter(|d| d.active)
+        .map(|d| d.name)
+        .collect();
+    BTreeMap::from([
+        (
+            "gelsim_version".into(),
+            env!("CARGO_PKG_VERSION").to_string(),
+        ),
+        ("scene_name".into(), scene.name.clone()),
+        (
+            "scene_file".into(),
+            scene_file.map_or(String::new(), |p| p.display().to_string()),
+        ),
+        (
+            "scene_md5".into(),
+            format!("{:x}", md5::compute(normalised.as_bytes())),
+        ),
+        ("namespace".into(), ns.to_string()),
+        ("submodels_active".into(), active.join(",")),
+        ("submodels".into(), serde_json::to_string(submodels).unwrap_or_default()),
+        ("solver".into(), serde_json::to_string(&scene.solver).unwrap_or_default()),
+        ("dt_s".into(), sim.dt_s().to_string()),
+        ("state_hz".into(), rates.state_hz.to_string()),
+        ("body_hz".into(), rates.body_hz.to_string()),
+        ("diagnostics_hz".into(), rates.diagnostics_hz.to_string()),
+        ("world_frame".into(), WORLD_FRAME.to_string()),
+    ])
+}
+
+/// The record of one robot's run: which topics are due when, and what goes on them.
+#[derive(Debug, Clone)]
+pub struct RobotRecording {
+    ns: String,
+    base_frame: String,
+    topics: RobotTopics,
+    state: Every,
+    body: Every,
+    diagnostics: Every,
+    accepted: u64,
+    rejected: u64,
+    last_rejection: String,
+}
+
+#[derive(Debug, Clone)]
+struct RobotTopics {
+    pose: String,
+    leg_span: String,
+    body_state: String,
+    markers: String,
+    applied_field: String,
+    command_outcomes: String,
+}
+
+impl RobotRecording {
+    /// Declare the robot's topics in `rec` and start the schedules at t = 0.
+    pub fn new(rec: &mut Recorder, ns: &str, rates: &Rates) -> Result<Self, RecordError> {
+        declare_robot_topics(rec, ns)?;
+        Ok(RobotRecording {
+            ns: ns.to_string(),
+            base_frame: convert::base_link_frame(ns),
+            topics: RobotTopics {
+                pose: topic(ns, "pose"),
+                leg_span: topic(ns, "leg_span"),
+                body_state: topic(ns, "body_state"),
+                markers: topic(ns, "markers"),
+                applied_field: topic(ns, "applied_field"),
+                command_outcomes: topic(ns, "command_outcomes"),
+            },
+            state: Every::new(rates.state_hz),
+            body: Every::new(rates.body_hz),
+            diagnostics: Every::new(rates.diagnostics_hz),
+            accepted: 0,
+            rejected: 0,
+            last_rejection: String::new(),
+        })
+    }
+
+    /// Write whatever is due at the sim's current time (call after every step, and once
+    /// before the first). `wall_s` is the wall time since the run started (diagnostics).
+    pub fn observe(
+        &mut self,
+        rec: &mut Recorder,
+        sim: &Simulation,
+        wall_s: f64,
+    ) -> Result<(), RecordError> {
+        let t = sim.time_s();
+        let state = self.state.due(t);
+        let body = self.body.due(t);
+        let diagnostics = self.diagnostics.due(t);
+        if !(state || body || diagnostics) {
+            return Ok(());
+        }
+        let o = sim.observe();
+        if state {
+            rec.write(&self.topics.pose, t, &convert::pose_stamped(&o, WORLD_FRAME))?;
+            rec.write(
+                &self.topics.leg_span,
+                t,
+                &convert::leg_span(&o, &self.base_frame),
+            )?;
+            rec.write(
+                "/tf",
+                t,
+                &TFMessage {
+                    transforms: vec![self.transform(sim)],
+                },
+            )?;
+            rec.write("/clock", t, &convert::clock(t))?;
+            rec.write(
+                &self.topics.applied_field,
+                t,
+                &convert::magnetic_field(&o, WORLD_FRAME),
+            )?;
+        }
+        if body {
+            rec.write(
+                &self.topics.body_state,
+                t,
+                &convert::body_state(&o, WORLD_FRAME),
+            )?;
+            let header = convert::header(t, WORLD_FRAME);
+            rec.write(
+                &self.topics.markers,
+                t,
+                &body_markers(sim, &self.ns, &header),
+            )?;
+        }
+        if diagnostics {
+            rec.write(
+                "/diagnostics",
+                t,
+                &DiagnosticArray {
+                    header: convert::header(t, ""),
+                    status: vec![self.status(sim, wall_s)],
+                },
+            )?;
+        }
+        Ok(())
+    }
+
+    /// world → `<ns>/base_link` now.
+    pub fn transform(&self, sim: &Simulation) -> TransformStamped {
+        convert::base_transform(&sim.observe(), WORLD_FRAME, &self.ns)
+    }
+
+    /// Record a received command `msg` on its input topic `<ns>/<leaf>` at the sim's
+    /// time, and its outcome (accepted, or rejected with the reason) on
+    /// `<ns>/command_outcomes`.
+    pub fn command<M: RosMessage>(
+        &mut self,
+        rec: &mut Recorder,
+        time_s: f64,
+        leaf: &str,
+        msg: &M,
+        outcome: &Result<(), String>,
+    ) -> Result<(), RecordError> {
+        let input = topic(&self.ns, leaf);
+        rec.write(&input, time_s, msg)?;
+        let (level, message) = match outcome {
+            Ok(()) => {
+                self.accepted += 1;
+                (DiagnosticStatus::OK, "accepted".to_string())
+            }
+            Err(reason) => {
+                self.rejected += 1;
+                self.last_rejection = format!("{leaf}: {reason}");
+                (DiagnosticStatus::ERROR, reason.clone())
+            }
+        };
+        let seq = rec.counts().get(&input).copied().unwrap_or(1) - 1;
+        rec.write(
+            &self.topics.command_outcomes,
+            time_s,
+            &DiagnosticArray {
+                header: convert::header(time_s, ""),
+                status: vec![DiagnosticStatus {
+                    level,
+                    name: input,
+                    message,
+                    hardware_id: self.ns.clone(),
+                    values: vec![KeyValue {
+                        key: "input_index".into(),
+                        value: seq.to_string(),
+                    }],
+                }],
+            },
+        )
+    }
+
+    /// The robot's diagnostic status (what `gelsim node` publishes on `/diagnostics`).
+    pub fn status(&self, sim: &Simulation, wall_s: f64) -> DiagnosticStatus {
+        let h = sim.health();
+        let value = |key: &str, v: String| KeyValue {
+            key: key.into(),
+            value: v,
+        };
+        let (level, message) = if self.rejected > 0 {
+            (
+                DiagnosticStatus::WARN,
+                format!("{} command(s) rejected", self.rejected),
+            )
+        } else {
+            (DiagnosticStatus::OK, "running".to_string())
+        };
+        DiagnosticStatus {
+            level,
+            name: format!("gelsim: {}", self.ns),
+            message,
+            hardware_id: self.ns.clone(),
+            values: vec![
+                value("sim_time_s", format!("{:.6}", sim.time_s())),
+                value(
+                    "real_time_factor",
+                    format!("{:.3}", sim.time_s() / wall_s.max(1e-9)),
+                ),
+                value("accepted_commands", self.accepted.to_string()),
+                value("rejected_commands", self.rejected.to_string()),
+                value("last_rejection", self.last_rejection.clone()),
+                value(
+                    "newton_iterations_per_step",
+                    format!("{:.3}", h.newton_iterations as f64 / h.steps.max(1) as f64),
+                ),
+                value("unconverged_steps", h.unconverged_steps.to_string()),
+            ],
+        }
+    }
+}
+
+/// Open `path` for a run of `scene` (as read from `scene_file`) in namespace `ns`: the
+/// file is created (an unwritable path fails here, before anything runs), the scene is
+/// attached as `scene.yaml` and the `gelsim` metadata written, and the robot's topics
+/// declared.
+pub fn start_run(
+    path: &Path,
+    scene: &Scene,
+    scene_file: &Path,
+    sim: &Simulation,
+    ns: &str,
+    rates: &Rates,
+) -> Result<(Recorder, RobotRecording), RecordError> {
+    let mut rec = Recorder::create(path)?;
+    let text = std::fs::read(scene_file).unwrap_or_else(|_| scene.to_yaml().into_bytes());
+    rec.attach("scene.yaml", "application/yaml", sim.time_s(), &text)?;
+    rec.metadata(
+        "gelsim",
+        run_metadata(scene, Some(scene_file), sim, ns, rates),
+    )?;
+    let robot = RobotRecording::new(&mut rec, ns, rates)?;
+    Ok((rec, robot))
+}
