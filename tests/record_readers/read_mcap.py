@@ -128,8 +128,9 @@ def read_rosbags(path: Path) -> dict:
         counts[c.topic] += 1
         if c.topic.endswith("/pose"):
             last_pose = (timestamp, [msg.pose.position.x, msg.pose.position.y, msg.pose.position.z])
+    types = {c.topic: c.msgtype for c in connections}
     storage.close()
-    out = {"counts": dict(counts), "types": {c.topic: c.msgtype for c in connections}, "qos": qos}
+    out = {"counts": dict(counts), "types": types, "qos": qos}
     if last_pose:
         out["last_pose"] = {"log_time_ns": last_pose[0], "position_m": last_pose[1]}
     return out
