@@ -72,6 +72,8 @@ struct Table {
     name: &'static str,
     fields: Vec<(&'static str, String)>,
     constants: Vec<(&'static str, String, String)>,
+    /// Its own text in the `ros2msg` schema (`gelsim::ros::schema`).
+    schema_text: String,
 }
 
 fn table<M: RosMessage>() -> Table {
@@ -80,7 +82,18 @@ fn table<M: RosMessage>() -> Table {
         name: M::NAME,
         fields: M::fields(),
         constants: M::constants(),
+        schema_text: gelsim::ros::schema::msg_text(&gelsim::ros::schema::definitions::<M>()[0]),
     }
+}
+
+/// `.msg` text without comments, blank lines and repeated blanks: what the generated
+/// schema text must equal.
+fn normalised(text: &str) -> String {
+    text.lines()
+        .map(|l| l.split('#').next().unwrap().split_whitespace().collect::<Vec<_>>().join(" "))
+        .filter(|l| !l.is_empty())
+        .map(|l| l + "\n")
+        .collect()
 }
 
 /// Same numeric value (integers exactly), or the same text.
@@ -172,6 +185,10 @@ fn gelsim_msgs_match_their_msg_files_field_for_field() {
         let def = parse("gelsim_msgs", &msg_text(t.name));
         assert!(!def.fields.is_empty(), "{}: no fields parsed", t.name);
         all.extend(differences(&def, &t));
+        // The MCAP schema text is the .msg file's, comments left out.
+        if t.schema_text != normalised(&msg_text(t.name)) {
+            all.push(format!("{} schema text:\n{}", t.name, t.schema_text));
+        }
     }
     assert!(all.is_empty(), "\n{}", all.join("\n"));
 }
@@ -257,6 +274,10 @@ fn standard_types_match_the_upstream_jazzy_definitions() {
             .find(|t| t.package == pkg && t.name == name)
             .unwrap_or_else(|| panic!("no Rust type for {pkg}/{name}"));
         all.extend(differences(&parse(pkg, text), t));
+        // The MCAP schema text is the shipped definition's, comments left out.
+        if t.schema_text != normalised(text) {
+            all.push(format!("{pkg}/{name} schema text:\n{}", t.schema_text));
+        }
     }
     assert!(all.is_empty(), "\n{}", all.join("\n"));
 }
