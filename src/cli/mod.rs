@@ -68,6 +68,10 @@ enum Command {
         /// Publish rate of body_state and markers, Hz of sim time.
         #[arg(long, default_value_t = 10.0)]
         body_hz: f64,
+        /// Record everything published and every command received (with its outcome)
+        /// to this MCAP file (ROS 2 layout); Ctrl-C finishes it cleanly.
+        #[arg(long)]
+        record: Option<PathBuf>,
     },
     /// Validate a scene and print which sub-models will run and why.
     Check {
@@ -104,6 +108,7 @@ pub fn main() -> ExitCode {
             duration,
             state_hz,
             body_hz,
+            record,
         } => node::node(
             &scenes,
             &namespaces,
@@ -112,6 +117,7 @@ pub fn main() -> ExitCode {
             duration,
             state_hz,
             body_hz,
+            record,
         ),
     };
     match result {

@@ -35,6 +35,7 @@ pub fn node(
     duration: Option<f64>,
     state_hz: f64,
     body_hz: f64,
+    record: Option<PathBuf>,
 ) -> Result<(), Box<dyn Error>> {
     if namespaces.len() > scenes.len() {
         return Err(format!(
@@ -79,5 +80,6 @@ pub fn node(
         domain_id,
         rates,
         duration_s: duration,
+        record,
     })
 }

@@ -187,6 +187,8 @@ pub struct RobotRecording {
     accepted: u64,
     rejected: u64,
     last_rejection: String,
+    /// Outcomes recorded per input leaf.
+    outcomes: BTreeMap<String, u64>,
 }
 
 #[derive(Debug, Clone)]
@@ -220,6 +222,7 @@ impl RobotRecording {
             accepted: 0,
             rejected: 0,
             last_rejection: String::new(),
+            outcomes: BTreeMap::new(),
         })
     }
 
@@ -286,6 +289,11 @@ impl RobotRecording {
         Ok(())
     }
 
+    /// The robot's namespace.
+    pub fn namespace(&self) -> &str {
+        &self.ns
+    }
+
     /// world → `<ns>/base_link` now.
     pub fn transform(&self, sim: &Simulation) -> TransformStamped {
         convert::base_transform(&sim.observe(), WORLD_FRAME, &self.ns)
@@ -302,8 +310,42 @@ impl RobotRecording {
         msg: &M,
         outcome: &Result<(), String>,
     ) -> Result<(), RecordError> {
+        self.command_input(rec, time_s, leaf, msg)?;
+        self.command_outcome(rec, time_s, leaf, true, outcome)
+    }
+
+    /// Record a received command `msg` on its input topic `<ns>/<leaf>`.
+    pub fn command_input<M: RosMessage>(
+        &mut self,
+        rec: &mut Recorder,
+        time_s: f64,
+        leaf: &str,
+        msg: &M,
+    ) -> Result<(), RecordError> {
+        rec.write(&topic(&self.ns, leaf), time_s, msg)
+    }
+
+    /// Record the outcome of the next command of `<ns>/<leaf>` (in the order the inputs
+    /// were recorded; `had_input` false for a sample that did not even deserialise, so
+    /// nothing was recorded on the input topic) on `<ns>/command_outcomes`: level OK or
+    /// ERROR, name = the input topic, message = `accepted` or the reason, value
+    /// `input_index` = the input's index on its topic (or `none`).
+    pub fn command_outcome(
+        &mut self,
+        rec: &mut Recorder,
+        time_s: f64,
+        leaf: &str,
+        had_input: bool,
+        outcome: &Result<(), String>,
+    ) -> Result<(), RecordError> {
         let input = topic(&self.ns, leaf);
-        rec.write(&input, time_s, msg)?;
+        let index = if had_input {
+            let n = self.outcomes.entry(leaf.to_string()).or_insert(0);
+            *n += 1;
+            (*n - 1).to_string()
+        } else {
+            "none".to_string()
+        };
         let (level, message) = match outcome {
             Ok(()) => {
                 self.accepted += 1;
@@ -315,7 +357,6 @@ impl RobotRecording {
                 (DiagnosticStatus::ERROR, reason.clone())
             }
         };
-        let seq = rec.counts().get(&input).copied().unwrap_or(1) - 1;
         rec.write(
             &self.topics.command_outcomes,
             time_s,
@@ -328,7 +369,7 @@ impl RobotRecording {
                     hardware_id: self.ns.clone(),
                     values: vec![KeyValue {
                         key: "input_index".into(),
-                        value: seq.to_string(),
+                        value: index,
                     }],
                 }],
             },

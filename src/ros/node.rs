@@ -14,6 +14,7 @@ use super::messages::{
     BodyState, Clock, DiagnosticArray, DiagnosticStatus, FieldCommand, KeyValue, LegSpan,
     LightCommand, MagneticField, MarkerArray, PoseStamped, RosMessage, TFMessage,
 };
+use crate::record::{self, Recorder, RobotRecording};
 use crate::scene::Scene;
 use crate::sim::Simulation;
 use crate::sim::submodels::Drive;
@@ -77,6 +78,22 @@ pub struct NodeConfig {
     pub rates: PublishRates,
     /// Stop after this much sim time, s (`None`: until SIGINT/SIGTERM).
     pub duration_s: Option<f64>,
+    /// Record everything published and every command received (with its outcome) to
+    /// this MCAP file (see `crate::record`).
+    pub record: Option<std::path::PathBuf>,
+}
+
+/// Write `msg` to the recording, if there is one.
+fn record<M: RosMessage>(
+    rec: &mut Option<Recorder>,
+    topic: &str,
+    time_s: f64,
+    msg: &M,
+) -> Result<(), Box<dyn Error>> {
+    if let Some(rec) = rec {
+        rec.write(topic, time_s, msg)?;
+    }
+    Ok(())
 }
 
 /// ROS name and type of a topic `name` (absolute, e.g. `/walker1/pose`) carrying `M`.
@@ -129,6 +146,8 @@ struct Robot {
     accepted: u64,
     rejected: u64,
     last_rejection: String,
+    /// Command bookkeeping of the recording, when recording.
+    recording: Option<RobotRecording>,
 }
 
 impl Robot {
@@ -151,6 +170,7 @@ impl Robot {
             accepted: 0,
             rejected: 0,
             last_rejection: String::new(),
+            recording: None,
         })
     }
 
@@ -159,22 +179,34 @@ impl Robot {
         convert::base_link_frame(&self.namespace)
     }
 
-    /// Apply every command that has arrived; count and report the rejected ones.
-    fn take_commands(&mut self) {
+    /// Apply every command that has arrived; count and report the rejected ones (and
+    /// record each with its outcome).
+    fn take_commands(&mut self, rec: &mut Option<Recorder>) -> Result<(), Box<dyn Error>> {
+        let t = self.sim.time_s();
         let mut outcomes = Vec::new();
         let sim = &self.sim;
-        drain(&self.light, "light", &mut outcomes, |m| {
+        let recording = &mut self.recording;
+        take(&self.light, "light", t, rec, recording, &mut outcomes, |m| {
             convert::light_command(m, sim.light_direction(&m.source)).map_err(|e| e.to_string())
-        });
-        drain(&self.field, "field", &mut outcomes, |m| {
+        })?;
+        take(&self.field, "field", t, rec, recording, &mut outcomes, |m| {
             convert::field_command(m).map_err(|e| e.to_string())
-        });
-        drain(&self.magnetic_field, "magnetic_field", &mut outcomes, |m| {
-            Ok(convert::magnetic_field_command(m))
-        });
-        for (topic, outcome) in outcomes {
+        })?;
+        take(
+            &self.magnetic_field,
+            "magnetic_field",
+            t,
+            rec,
+            recording,
+            &mut outcomes,
+            |m| Ok(convert::magnetic_field_command(m)),
+        )?;
+        for (topic, had_input, outcome) in outcomes {
             let result =
                 outcome.and_then(|command| self.sim.apply(command).map_err(|e| e.to_string()));
+            if let (Some(rec), Some(r)) = (rec.as_mut(), self.recording.as_mut()) {
+                r.command_outcome(rec, t, topic, had_input, &result)?;
+            }
             match result {
                 Ok(()) => self.accepted += 1,
                 Err(reason) => {
@@ -187,27 +219,46 @@ impl Robot {
                 }
             }
         }
+        Ok(())
     }
 
-    fn publish_state(&self) -> Result<(), Box<dyn Error>> {
+    fn publish_state(&self, rec: &mut Option<Recorder>) -> Result<(), Box<dyn Error>> {
         let o = self.sim.observe();
+        let ns = &self.namespace;
+        let pose = convert::pose_stamped(&o, WORLD_FRAME);
+        let span = convert::leg_span(&o, &self.base_frame());
+        record(rec, &record::topic(ns, "pose"), o.time_s, &pose)?;
+        record(rec, &record::topic(ns, "leg_span"), o.time_s, &span)?;
+        // Not published (the node's field input is `<ns>/magnetic_field`), but recorded
+        // so that a node recording holds what a `gelsim run` recording does.
+        record(
+            rec,
+            &record::topic(ns, "applied_field"),
+            o.time_s,
+            &convert::magnetic_field(&o, WORLD_FRAME),
+        )?;
         self.pose
-            .publish(convert::pose_stamped(&o, WORLD_FRAME))
+            .publish(pose)
             .map_err(|e| format!("{}/pose: {e:?}", self.namespace))?;
         self.leg_span
-            .publish(convert::leg_span(&o, &self.base_frame()))
+            .publish(span)
             .map_err(|e| format!("{}/leg_span: {e:?}", self.namespace))?;
         Ok(())
     }
 
-    fn publish_body(&self) -> Result<(), Box<dyn Error>> {
+    fn publish_body(&self, rec: &mut Option<Recorder>) -> Result<(), Box<dyn Error>> {
         let o = self.sim.observe();
-        self.body_state
-            .publish(convert::body_state(&o, WORLD_FRAME))
-            .map_err(|e| format!("{}/body_state: {e:?}", self.namespace))?;
+        let ns = &self.namespace;
+        let state = convert::body_state(&o, WORLD_FRAME);
         let header = convert::header(o.time_s, WORLD_FRAME);
+        let markers = body_markers(&self.sim, &self.namespace, &header);
+        record(rec, &record::topic(ns, "body_state"), o.time_s, &state)?;
+        record(rec, &record::topic(ns, "markers"), o.time_s, &markers)?;
+        self.body_state
+            .publish(state)
+            .map_err(|e| format!("{}/body_state: {e:?}", self.namespace))?;
         self.markers
-            .publish(body_markers(&self.sim, &self.namespace, &header))
+            .publish(markers)
             .map_err(|e| format!("{}/markers: {e:?}", self.namespace))?;
         Ok(())
     }
@@ -248,23 +299,35 @@ impl Robot {
     }
 }
 
-/// Take every sample waiting on `sub`, converting each with `to_command`; a sample that
-/// does not even deserialise is a rejected command too.
-fn drain<M: DeserializeOwned + 'static, F>(
+/// Take every sample waiting on `sub`, recording it (when recording) and converting it
+/// with `to_command`; a sample that does not even deserialise is a rejected command too
+/// (with no input recorded).
+#[allow(clippy::too_many_arguments)]
+fn take<M: RosMessage + 'static, F>(
     sub: &Subscription<M>,
-    topic: &'static str,
-    out: &mut Vec<(&'static str, Result<crate::scene::Command, String>)>,
+    leaf: &'static str,
+    time_s: f64,
+    rec: &mut Option<Recorder>,
+    recording: &mut Option<RobotRecording>,
+    out: &mut Vec<(&'static str, bool, Result<crate::scene::Command, String>)>,
     to_command: F,
-) where
+) -> Result<(), Box<dyn Error>>
+where
     F: Fn(&M) -> Result<crate::scene::Command, String>,
 {
     loop {
         match sub.take() {
-            Ok(Some((msg, _info))) => out.push((topic, to_command(&msg))),
+            Ok(Some((msg, _info))) => {
+                if let (Some(rec), Some(r)) = (rec.as_mut(), recording.as_mut()) {
+                    r.command_input(rec, time_s, leaf, &msg)?;
+                }
+                out.push((leaf, true, to_command(&msg)));
+            }
             Ok(None) => break,
-            Err(e) => out.push((topic, Err(format!("malformed sample: {e:?}")))),
+            Err(e) => out.push((leaf, false, Err(format!("malformed sample: {e:?}")))),
         }
     }
+    Ok(())
 }
 
 /// A schedule of publish instants in sim time.
@@ -294,6 +357,12 @@ impl Every {
 
 /// Run the node until the duration is reached or SIGINT/SIGTERM arrives.
 pub fn run(config: &NodeConfig) -> Result<(), Box<dyn Error>> {
+    // The recording file is created first: an unwritable path fails before anything runs.
+    let mut rec = config
+        .record
+        .as_deref()
+        .map(Recorder::create)
+        .transpose()?;
     let stop = Arc::new(AtomicBool::new(false));
     {
         let stop = stop.clone();
@@ -308,6 +377,27 @@ pub fn run(config: &NodeConfig) -> Result<(), Box<dyn Error>> {
         .iter()
         .map(|(scene, ns)| Robot::new(&mut node, scene, ns))
         .collect::<Result<Vec<_>, _>>()?;
+    if let Some(rec) = &mut rec {
+        let rates = record::Rates {
+            state_hz: config.rates.state_hz,
+            body_hz: config.rates.body_hz,
+            diagnostics_hz: config.rates.diagnostics_hz,
+        };
+        for (r, (scene, ns)) in robots.iter_mut().zip(&config.robots) {
+            // The scene as loaded (normalised YAML, which loads to the same scene).
+            let name = if config.robots.len() == 1 {
+                "scene.yaml".to_string()
+            } else {
+                format!("{}.scene.yaml", ns.trim_matches('/'))
+            };
+            rec.attach(&name, "application/yaml", 0.0, scene.to_yaml().as_bytes())?;
+            rec.metadata(
+                "gelsim",
+                record::run_metadata(scene, None, &r.sim, ns, &rates),
+            )?;
+            r.recording = Some(RobotRecording::new(rec, ns, &rates)?);
+        }
+    }
     let stream = QosProfile::publisher_default()
         .reliability_reliable(WhenFull::DEFAULT)
         .durability(Durability::Volatile)
@@ -340,33 +430,38 @@ pub fn run(config: &NodeConfig) -> Result<(), Box<dyn Error>> {
     let mut last_line = Instant::now();
     loop {
         if clock_due.due(t) {
+            record(&mut rec, "/clock", t, &convert::clock(t))?;
             clock
                 .publish(convert::clock(t))
                 .map_err(|e| format!("/clock: {e:?}"))?;
         }
         if state.due(t) {
             for r in &robots {
-                r.publish_state()?;
+                r.publish_state(&mut rec)?;
             }
             let transforms = robots
                 .iter()
                 .map(|r| convert::base_transform(&r.sim.observe(), WORLD_FRAME, &r.namespace))
                 .collect();
-            tf.publish(TFMessage { transforms })
+            let message = TFMessage { transforms };
+            record(&mut rec, "/tf", t, &message)?;
+            tf.publish(message)
                 .map_err(|e| format!("/tf: {e:?}"))?;
         }
         if body.due(t) {
             for r in &robots {
-                r.publish_body()?;
+                r.publish_body(&mut rec)?;
             }
         }
         let wall = started.elapsed().as_secs_f64();
         if diag.due(t) {
+            let message = DiagnosticArray {
+                header: convert::header(t, ""),
+                status: robots.iter().map(|r| r.status(wall)).collect(),
+            };
+            record(&mut rec, "/diagnostics", t, &message)?;
             diagnostics
-                .publish(DiagnosticArray {
-                    header: convert::header(t, ""),
-                    status: robots.iter().map(|r| r.status(wall)).collect(),
-                })
+                .publish(message)
                 .map_err(|e| format!("/diagnostics: {e:?}"))?;
         }
         if last_line.elapsed() >= Duration::from_secs(5) {
@@ -380,7 +475,7 @@ pub fn run(config: &NodeConfig) -> Result<(), Box<dyn Error>> {
             break;
         }
         for r in &mut robots {
-            r.take_commands();
+            r.take_commands(&mut rec)?;
         }
         t += dt;
         for r in &mut robots {
@@ -404,6 +499,15 @@ pub fn run(config: &NodeConfig) -> Result<(), Box<dyn Error>> {
         eprintln!(
             "robot {}: {} command(s) accepted, {} rejected",
             r.namespace, r.accepted, r.rejected
+        );
+    }
+    if let Some(rec) = rec {
+        let summary = rec.finish()?;
+        eprintln!(
+            "recorded {} messages to {} ({:.1} kB)",
+            summary.messages.values().sum::<u64>(),
+            summary.path.display(),
+            summary.bytes as f64 / 1e3
         );
     }
     Ok(())
