@@ -136,7 +136,10 @@ fn a_recorded_walker_run_decodes_on_every_channel_in_both_readers() {
         .values()
         .map(|v| v.as_u64().unwrap())
         .sum();
-    assert_eq!(summary["recording"]["messages"].as_object().unwrap().len(), 12);
+    assert_eq!(
+        summary["recording"]["messages"].as_object().unwrap().len(),
+        12
+    );
     assert_eq!(
         summary["recording"]["messages"]
             .as_object()
@@ -290,7 +293,10 @@ fn recording_overhead_is_reported() {
     let recorded = run_walker("10", &["--record", file.to_str().unwrap()], &dir, "rec");
     let rtf = |s: &Value| s["real_time_factor"].as_f64().unwrap();
     let bytes = std::fs::metadata(&file).unwrap().len();
-    assert_eq!(plain["final_state"], recorded["final_state"], "recording changes nothing");
+    assert_eq!(
+        plain["final_state"], recorded["final_state"],
+        "recording changes nothing"
+    );
     python_env::progress(&format!(
         "record: walker 10 s sim: real-time factor {:.2} without, {:.2} with --record \
          ({:+.1} %); {:.1} kB per sim second",

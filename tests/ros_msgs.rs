@@ -90,7 +90,14 @@ fn table<M: RosMessage>() -> Table {
 /// schema text must equal.
 fn normalised(text: &str) -> String {
     text.lines()
-        .map(|l| l.split('#').next().unwrap().split_whitespace().collect::<Vec<_>>().join(" "))
+        .map(|l| {
+            l.split('#')
+                .next()
+                .unwrap()
+                .split_whitespace()
+                .collect::<Vec<_>>()
+                .join(" ")
+        })
         .filter(|l| !l.is_empty())
         .map(|l| l + "\n")
         .collect()

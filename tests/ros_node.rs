@@ -182,9 +182,12 @@ fn peer_drives_two_walkers_and_bad_commands_are_counted() {
         ),
     ];
     std::thread::sleep(Duration::from_millis(500));
+    let recording = dir.join("node.mcap");
     let node = Command::new(env!("CARGO_BIN_EXE_gelsim"))
         .arg("node")
         .args([&lit, &dark])
+        .arg("--record")
+        .arg(&recording)
         .args(["--namespace", "lit", "--namespace", "dark"])
         .args(["--rate", &RATE.to_string(), "--domain-id", &d.to_string()])
         .args(["--duration", &SIM_S.to_string()])
@@ -264,6 +267,48 @@ fn peer_drives_two_walkers_and_bad_commands_are_counted() {
     assert!(
         log.contains("intensity_w_per_m2"),
         "the warning names the field:\n{log}"
+    );
+    // The recording holds every command received, with its outcome, read back by
+    // mcap-ros2-support and rosbags.
+    let readers = python_env::python_with(&[
+        CYCLONEDDS,
+        "mcap==1.6.0",
+        "mcap-ros2-support==0.6.0",
+        "rosbags==0.11.9",
+    ]);
+    let out = Command::new(&readers)
+        .arg(Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/record_readers/read_mcap.py"))
+        .arg(&recording)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let m = &report["mcap_ros2"];
+    let outcomes = m["command_outcomes"].as_array().unwrap();
+    let errors: Vec<&serde_json::Value> = outcomes.iter().filter(|o| o["level"] == 2).collect();
+    assert_eq!(errors.len() as u64, rejected, "{outcomes:?}");
+    assert!(
+        errors
+            .iter()
+            .all(|o| o["input"].as_str().unwrap().starts_with("/lit/"))
+    );
+    let accepted_fields = outcomes
+        .iter()
+        .filter(|o| o["level"] == 0 && o["input"].as_str().unwrap().ends_with("/field"))
+        .count();
+    assert!(accepted_fields >= 2, "{outcomes:?}");
+    assert!(m["counts"]["/lit/field"].as_u64().unwrap() >= 1);
+    assert!(m["counts"]["/dark/field"].as_u64().unwrap() >= 1);
+    assert!(m["counts"]["/lit/light"].as_u64().unwrap() >= 1);
+    assert!(m["attachments"]["lit.scene.yaml"].is_string());
+    eprintln!(
+        "node recording: {} command outcome(s), {} rejected",
+        outcomes.len(),
+        errors.len()
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -165,8 +165,14 @@ pub fn run_metadata(
         ),
         ("namespace".into(), ns.to_string()),
         ("submodels_active".into(), active.join(",")),
-        ("submodels".into(), serde_json::to_string(submodels).unwrap_or_default()),
-        ("solver".into(), serde_json::to_string(&scene.solver).unwrap_or_default()),
+        (
+            "submodels".into(),
+            serde_json::to_string(submodels).unwrap_or_default(),
+        ),
+        (
+            "solver".into(),
+            serde_json::to_string(&scene.solver).unwrap_or_default(),
+        ),
         ("dt_s".into(), sim.dt_s().to_string()),
         ("state_hz".into(), rates.state_hz.to_string()),
         ("body_hz".into(), rates.body_hz.to_string()),
@@ -243,7 +249,11 @@ impl RobotRecording {
         }
         let o = sim.observe();
         if state {
-            rec.write(&self.topics.pose, t, &convert::pose_stamped(&o, WORLD_FRAME))?;
+            rec.write(
+                &self.topics.pose,
+                t,
+                &convert::pose_stamped(&o, WORLD_FRAME),
+            )?;
             rec.write(
                 &self.topics.leg_span,
                 t,

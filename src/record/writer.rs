@@ -356,8 +356,8 @@ impl Recorder {
             self.topics.values().map(|t| t.count).sum::<u64>()
         );
         for (name, t) in topics {
-            let qos = serde_json::to_string(&t.qos.offered_qos_profiles())
-                .expect("a string serialises");
+            let qos =
+                serde_json::to_string(&t.qos.offered_qos_profiles()).expect("a string serialises");
             yaml.push_str(&format!(
                 "    - topic_metadata:\n        name: {name}\n        type: {}\n        \
                  serialization_format: cdr\n        offered_qos_profiles: {qos}\n      \

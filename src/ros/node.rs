@@ -186,12 +186,26 @@ impl Robot {
         let mut outcomes = Vec::new();
         let sim = &self.sim;
         let recording = &mut self.recording;
-        take(&self.light, "light", t, rec, recording, &mut outcomes, |m| {
-            convert::light_command(m, sim.light_direction(&m.source)).map_err(|e| e.to_string())
-        })?;
-        take(&self.field, "field", t, rec, recording, &mut outcomes, |m| {
-            convert::field_command(m).map_err(|e| e.to_string())
-        })?;
+        take(
+            &self.light,
+            "light",
+            t,
+            rec,
+            recording,
+            &mut outcomes,
+            |m| {
+                convert::light_command(m, sim.light_direction(&m.source)).map_err(|e| e.to_string())
+            },
+        )?;
+        take(
+            &self.field,
+            "field",
+            t,
+            rec,
+            recording,
+            &mut outcomes,
+            |m| convert::field_command(m).map_err(|e| e.to_string()),
+        )?;
         take(
             &self.magnetic_field,
             "magnetic_field",
@@ -358,11 +372,7 @@ impl Every {
 /// Run the node until the duration is reached or SIGINT/SIGTERM arrives.
 pub fn run(config: &NodeConfig) -> Result<(), Box<dyn Error>> {
     // The recording file is created first: an unwritable path fails before anything runs.
-    let mut rec = config
-        .record
-        .as_deref()
-        .map(Recorder::create)
-        .transpose()?;
+    let mut rec = config.record.as_deref().map(Recorder::create).transpose()?;
     let stop = Arc::new(AtomicBool::new(false));
     {
         let stop = stop.clone();
@@ -445,8 +455,7 @@ pub fn run(config: &NodeConfig) -> Result<(), Box<dyn Error>> {
                 .collect();
             let message = TFMessage { transforms };
             record(&mut rec, "/tf", t, &message)?;
-            tf.publish(message)
-                .map_err(|e| format!("/tf: {e:?}"))?;
+            tf.publish(message).map_err(|e| format!("/tf: {e:?}"))?;
         }
         if body.due(t) {
             for r in &robots {

@@ -62,6 +62,7 @@ def read_mcap_ros2(path: Path) -> dict:
         out["schema_texts"] = {s.name: s.data.decode() for s in summary.schemas.values()}
         counts: Counter = Counter()
         last: dict = {}
+        outcomes: list = []
         previous_time = -1
         for schema, channel, message, decoded in reader.iter_decoded_messages(log_time_order=True):
             counts[channel.topic] += 1
@@ -73,7 +74,13 @@ def read_mcap_ros2(path: Path) -> dict:
             if not message.data.startswith(b"\x00\x01\x00\x00"):
                 fail(f"{channel.topic}: payload header {message.data[:4].hex()}")
             last[channel.topic] = (message.log_time, decoded)
+            if channel.topic.endswith("/command_outcomes"):
+                for st in decoded.status:
+                    outcomes.append({"level": st.level if isinstance(st.level, int) else st.level[0],
+                                     "input": st.name, "message": st.message,
+                                     "values": {kv.key: kv.value for kv in st.values}})
         out["counts"] = dict(counts)
+        out["command_outcomes"] = outcomes
         out["last_log_time_ns"] = previous_time
         pose = [v for k, v in last.items() if k.endswith("/pose")]
         if pose:
