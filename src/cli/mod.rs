@@ -35,6 +35,14 @@ enum Command {
         /// Sim time between trace rows, s.
         #[arg(long, default_value_t = 0.1)]
         trace_interval: f64,
+        /// Record every observation to this MCAP file (ROS 2 layout: ros2msg schemas,
+        /// CDR payloads; the scene attached). Ctrl-C finishes the file and stops.
+        #[arg(long)]
+        record: Option<PathBuf>,
+        /// Recording rate of pose, leg_span, /tf, /clock and applied_field, Hz of sim
+        /// time (body_state and markers at a fifth of it, at most 10 Hz).
+        #[arg(long, default_value_t = 50.0)]
+        record_hz: f64,
     },
     /// Run scenes as a ROS 2 node: publish pose, leg span, body state, markers, /tf,
     /// /clock and /diagnostics; take light and field commands.
@@ -60,6 +68,10 @@ enum Command {
         /// Publish rate of body_state and markers, Hz of sim time.
         #[arg(long, default_value_t = 10.0)]
         body_hz: f64,
+        /// Record everything published and every command received (with its outcome)
+        /// to this MCAP file (ROS 2 layout); Ctrl-C finishes it cleanly.
+        #[arg(long)]
+        record: Option<PathBuf>,
     },
     /// Validate a scene and print which sub-models will run and why.
     Check {
@@ -78,11 +90,14 @@ pub fn main() -> ExitCode {
             out,
             trace,
             trace_interval,
+            record,
+            record_hz,
         } => run::run(
             &scene,
             duration,
             out.as_deref(),
             trace.as_deref().map(|p| (p, trace_interval)),
+            record.as_deref().map(|p| (p, record_hz)),
         ),
         Command::Check { scene } => run::check(&scene),
         Command::Node {
@@ -93,6 +108,7 @@ pub fn main() -> ExitCode {
             duration,
             state_hz,
             body_hz,
+            record,
         } => node::node(
             &scenes,
             &namespaces,
@@ -101,6 +117,7 @@ pub fn main() -> ExitCode {
             duration,
             state_hz,
             body_hz,
+            record,
         ),
     };
     match result {
