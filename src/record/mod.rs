@@ -29,6 +29,7 @@
 pub mod writer;
 
 use crate::ros::convert;
+use crate::ros::diagnostics::CommandTally;
 use crate::ros::markers::body_markers;
 use crate::ros::messages::{
     DiagnosticArray, DiagnosticStatus, KeyValue, RosMessage, TFMessage, TransformStamped,
@@ -190,9 +191,7 @@ pub struct RobotRecording {
     state: Every,
     body: Every,
     diagnostics: Every,
-    accepted: u64,
-    rejected: u64,
-    last_rejection: String,
+    tally: CommandTally,
     /// Outcomes recorded per input leaf.
     outcomes: BTreeMap<String, u64>,
 }
@@ -225,9 +224,7 @@ impl RobotRecording {
             state: Every::new(rates.state_hz),
             body: Every::new(rates.body_hz),
             diagnostics: Every::new(rates.diagnostics_hz),
-            accepted: 0,
-            rejected: 0,
-            last_rejection: String::new(),
+            tally: CommandTally::default(),
             outcomes: BTreeMap::new(),
         })
     }
@@ -292,7 +289,7 @@ impl RobotRecording {
                 t,
                 &DiagnosticArray {
                     header: convert::header(t, ""),
-                    status: vec![self.status(sim, wall_s)],
+                    status: vec![self.tally.status(&self.ns, sim, wall_s)],
                 },
             )?;
         }
@@ -356,16 +353,10 @@ impl RobotRecording {
         } else {
             "none".to_string()
         };
+        self.tally.count(leaf, outcome);
         let (level, message) = match outcome {
-            Ok(()) => {
-                self.accepted += 1;
-                (DiagnosticStatus::OK, "accepted".to_string())
-            }
-            Err(reason) => {
-                self.rejected += 1;
-                self.last_rejection = format!("{leaf}: {reason}");
-                (DiagnosticStatus::ERROR, reason.clone())
-            }
+            Ok(()) => (DiagnosticStatus::OK, "accepted".to_string()),
+            Err(reason) => (DiagnosticStatus::ERROR, reason.clone()),
         };
         rec.write(
             &self.topics.command_outcomes,
@@ -384,44 +375,6 @@ impl RobotRecording {
                 }],
             },
         )
-    }
-
-    /// The robot's diagnostic status (what `gelsim node` publishes on `/diagnostics`).
-    pub fn status(&self, sim: &Simulation, wall_s: f64) -> DiagnosticStatus {
-        let h = sim.health();
-        let value = |key: &str, v: String| KeyValue {
-            key: key.into(),
-            value: v,
-        };
-        let (level, message) = if self.rejected > 0 {
-            (
-                DiagnosticStatus::WARN,
-                format!("{} command(s) rejected", self.rejected),
-            )
-        } else {
-            (DiagnosticStatus::OK, "running".to_string())
-        };
-        DiagnosticStatus {
-            level,
-            name: format!("gelsim: {}", self.ns),
-            message,
-            hardware_id: self.ns.clone(),
-            values: vec![
-                value("sim_time_s", format!("{:.6}", sim.time_s())),
-                value(
-                    "real_time_factor",
-                    format!("{:.3}", sim.time_s() / wall_s.max(1e-9)),
-                ),
-                value("accepted_commands", self.accepted.to_string()),
-                value("rejected_commands", self.rejected.to_string()),
-                value("last_rejection", self.last_rejection.clone()),
-                value(
-                    "newton_iterations_per_step",
-                    format!("{:.3}", h.newton_iterations as f64 / h.steps.max(1) as f64),
-                ),
-                value("unconverged_steps", h.unconverged_steps.to_string()),
-            ],
-        }
     }
 }
 

@@ -3,6 +3,7 @@
 //! markers, and the node.
 pub mod cdr;
 pub mod convert;
+pub mod diagnostics;
 pub mod markers;
 pub mod messages;
 pub mod node;

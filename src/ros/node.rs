@@ -9,10 +9,11 @@
 //! transient-local with depth 1, so a subscriber that joins late gets the current state.
 
 use super::convert;
+use super::diagnostics::CommandTally;
 use super::markers::body_markers;
 use super::messages::{
-    BodyState, Clock, DiagnosticArray, DiagnosticStatus, FieldCommand, KeyValue, LegSpan,
-    LightCommand, MagneticField, MarkerArray, PoseStamped, RosMessage, TFMessage,
+    BodyState, Clock, DiagnosticArray, DiagnosticStatus, FieldCommand, LegSpan, LightCommand,
+    MagneticField, MarkerArray, PoseStamped, RosMessage, TFMessage,
 };
 use crate::record::{self, Recorder, RobotRecording};
 use crate::scene::Scene;
@@ -143,11 +144,7 @@ struct Robot {
     light: Subscription<LightCommand>,
     field: Subscription<FieldCommand>,
     magnetic_field: Subscription<MagneticField>,
-    accepted: u64,
-    rejected: u64,
-    /// `rejected` at the last diagnostics message.
-    rejected_reported: u64,
-    last_rejection: String,
+    commands: CommandTally,
     /// Command bookkeeping of the recording, when recording.
     recording: Option<RobotRecording>,
 }
@@ -169,10 +166,7 @@ impl Robot {
             light: subscription(node, &topic("light"))?,
             field: subscription(node, &topic("field"))?,
             magnetic_field: subscription(node, &topic("magnetic_field"))?,
-            accepted: 0,
-            rejected: 0,
-            rejected_reported: 0,
-            last_rejection: String::new(),
+            commands: CommandTally::default(),
             recording: None,
         })
     }
@@ -224,16 +218,12 @@ impl Robot {
             if let (Some(rec), Some(r)) = (rec.as_mut(), self.recording.as_mut()) {
                 r.command_outcome(rec, t, topic, had_input, &result)?;
             }
-            match result {
-                Ok(()) => self.accepted += 1,
-                Err(reason) => {
-                    self.rejected += 1;
-                    self.last_rejection = format!("{topic}: {reason}");
-                    eprintln!(
-                        "warning: {}/{topic}: command rejected: {reason}",
-                        self.namespace
-                    );
-                }
+            self.commands.count(topic, &result);
+            if let Err(reason) = &result {
+                eprintln!(
+                    "warning: {}/{topic}: command rejected: {reason}",
+                    self.namespace
+                );
             }
         }
         Ok(())
@@ -280,43 +270,9 @@ impl Robot {
         Ok(())
     }
 
-    /// Diagnostics: WARN while commands were rejected since the last report, OK otherwise
-    /// (the totals are values).
+    /// Diagnostics of this robot (WARN while commands were rejected since the last report).
     fn status(&mut self, wall_s: f64) -> DiagnosticStatus {
-        let h = self.sim.health();
-        let rtf = self.sim.time_s() / wall_s.max(1e-9);
-        let value = |key: &str, v: String| KeyValue {
-            key: key.into(),
-            value: v,
-        };
-        let recent = self.rejected - self.rejected_reported;
-        self.rejected_reported = self.rejected;
-        let (level, message) = if recent > 0 {
-            (
-                DiagnosticStatus::WARN,
-                format!("{recent} command(s) rejected since the last report"),
-            )
-        } else {
-            (DiagnosticStatus::OK, "running".to_string())
-        };
-        DiagnosticStatus {
-            level,
-            name: format!("gelsim: {}", self.namespace),
-            message,
-            hardware_id: self.namespace.clone(),
-            values: vec![
-                value("sim_time_s", format!("{:.6}", self.sim.time_s())),
-                value("real_time_factor", format!("{rtf:.3}")),
-                value("accepted_commands", self.accepted.to_string()),
-                value("rejected_commands", self.rejected.to_string()),
-                value("last_rejection", self.last_rejection.clone()),
-                value(
-                    "newton_iterations_per_step",
-                    format!("{:.3}", h.newton_iterations as f64 / h.steps.max(1) as f64),
-                ),
-                value("unconverged_steps", h.unconverged_steps.to_string()),
-            ],
-        }
+        self.commands.status(&self.namespace, &self.sim, wall_s)
     }
 }
 
@@ -517,7 +473,7 @@ pub fn run(config: &NodeConfig) -> Result<(), Box<dyn Error>> {
     for r in &robots {
         eprintln!(
             "robot {}: {} command(s) accepted, {} rejected",
-            r.namespace, r.accepted, r.rejected
+            r.namespace, r.commands.accepted, r.commands.rejected
         );
     }
     if let Some(rec) = rec {
