@@ -155,9 +155,10 @@ fn peer_drives_two_walkers_and_bad_commands_are_counted() {
         dir.join("dark.json"),
         dir.join("bad.json"),
     );
-    // Each namespace gets its own field (14.5 and 14.0 mT): each robot must report its own.
+    // Each namespace gets its own field (16 and 14 mT): each robot must report its own.
+    // 16 mT for the lit walker: its gait is clear there (tests/walker.rs).
     let peers = [
-        peer(&python, d, "/lit", &["--field", &rotating(14.5)], &lit_out),
+        peer(&python, d, "/lit", &["--field", &rotating(16.0)], &lit_out),
         peer(
             &python,
             d,
@@ -238,10 +239,10 @@ fn peer_drives_two_walkers_and_bad_commands_are_counted() {
         reported_field(&lit_r, "/lit"),
         reported_field(&dark_r, "/dark"),
     );
-    assert!((b_lit - 0.0145).abs() < 1e-12, "/lit field {b_lit}");
+    assert!((b_lit - 0.016).abs() < 1e-12, "/lit field {b_lit}");
     assert!((b_dark - 0.014).abs() < 1e-12, "/dark field {b_dark}");
     // Driven this way, the lit walker walks and the flat one does not (tests/walker.rs:
-    // ≈ 15 µm/s lit, < 1 nm/s flat).
+    // ≈ 70 µm/s lit at 16 mT, < 1 nm/s flat).
     let (w_lit, w_dark) = (
         walked(&pose_x(&lit_r, "/lit")),
         walked(&pose_x(&dark_r, "/dark")),
