@@ -2,6 +2,7 @@
 
 mod node;
 mod progress;
+mod resim;
 mod run;
 mod trace;
 
@@ -73,6 +74,18 @@ enum Command {
         #[arg(long)]
         record: Option<PathBuf>,
     },
+    /// Re-simulate a recording: rebuild its scene, re-apply its commands, and check that
+    /// every recorded observation is reproduced bit for bit (exit 1 at the first mismatch).
+    Resim {
+        /// The recording (MCAP, from `gelsim run --record` or `gelsim node --record`).
+        file: PathBuf,
+        /// Use this scene instead of the attached one (one-robot recordings).
+        #[arg(long)]
+        scene: Option<PathBuf>,
+        /// Also write the report as JSON here.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Validate a scene and print which sub-models will run and why.
     Check {
         /// Scene file (YAML).
@@ -100,6 +113,7 @@ pub fn main() -> ExitCode {
             record.as_deref().map(|p| (p, record_hz)),
         ),
         Command::Check { scene } => run::check(&scene),
+        Command::Resim { file, scene, out } => resim::resim(&file, scene.as_deref(), out.as_deref()),
         Command::Node {
             scenes,
             namespaces,

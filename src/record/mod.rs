@@ -26,6 +26,8 @@
 //! YAML, active sub-models (and every decision with its reason), solver settings, rates.
 //! Attachment `scene.yaml`: the scene file as given.
 
+pub mod read;
+pub mod resim;
 pub mod writer;
 
 use crate::ros::convert;
@@ -356,33 +358,17 @@ impl RobotRecording {
         } else {
             "none".to_string()
         };
-        let (level, message) = match outcome {
-            Ok(()) => {
-                self.accepted += 1;
-                (DiagnosticStatus::OK, "accepted".to_string())
-            }
+        match outcome {
+            Ok(()) => self.accepted += 1,
             Err(reason) => {
                 self.rejected += 1;
                 self.last_rejection = format!("{leaf}: {reason}");
-                (DiagnosticStatus::ERROR, reason.clone())
             }
-        };
+        }
         rec.write(
             &self.topics.command_outcomes,
             time_s,
-            &DiagnosticArray {
-                header: convert::header(time_s, ""),
-                status: vec![DiagnosticStatus {
-                    level,
-                    name: input,
-                    message,
-                    hardware_id: self.ns.clone(),
-                    values: vec![KeyValue {
-                        key: "input_index".into(),
-                        value: index,
-                    }],
-                }],
-            },
+            &outcome_message(&self.ns, time_s, &input, &index, outcome),
         )
     }
 
@@ -422,6 +408,35 @@ impl RobotRecording {
                 value("unconverged_steps", h.unconverged_steps.to_string()),
             ],
         }
+    }
+}
+
+/// The message on `<ns>/command_outcomes` for the command that arrived on `input` (the
+/// input topic) as its `index`-th message (or `none`), at sim time `time_s`: level OK or
+/// ERROR, message `accepted` or the reason.
+pub fn outcome_message(
+    ns: &str,
+    time_s: f64,
+    input: &str,
+    index: &str,
+    outcome: &Result<(), String>,
+) -> DiagnosticArray {
+    let (level, message) = match outcome {
+        Ok(()) => (DiagnosticStatus::OK, "accepted".to_string()),
+        Err(reason) => (DiagnosticStatus::ERROR, reason.clone()),
+    };
+    DiagnosticArray {
+        header: convert::header(time_s, ""),
+        status: vec![DiagnosticStatus {
+            level,
+            name: input.to_string(),
+            message,
+            hardware_id: ns.to_string(),
+            values: vec![KeyValue {
+                key: "input_index".into(),
+                value: index.to_string(),
+            }],
+        }],
     }
 }
 
