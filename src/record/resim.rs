@@ -34,6 +34,7 @@ use crate::sim::submodels::{Drive, SubModels};
 use serde::Serialize;
 use serde::de::DeserializeOwned;
 use serde_json::Value;
+use serde_norway::Value as Yaml;
 use std::collections::{BTreeMap, VecDeque};
 
 /// Why a recording cannot be re-simulated at all (a mismatch is a [`Mismatch`]).
@@ -154,15 +155,26 @@ fn drive_name(d: Drive) -> &'static str {
     }
 }
 
-/// The first difference between `recorded` and `fresh` (JSON values of one message).
-fn first_difference(path: &str, recorded: &Value, fresh: &Value) -> Option<(String, String, String)> {
+/// A scalar of a message as text (floats in their shortest round-trip form).
+fn scalar(v: &Value) -> String {
+    match v {
+        Value::String(s) => format!("{s:?}"),
+        other => serde_json::to_string(other).unwrap_or_default(),
+    }
+}
+
+/// The first difference between `recorded` and `fresh` (values of one message, whose
+/// mappings keep the fields in declaration order).
+fn first_difference(path: &str, recorded: &Yaml, fresh: &Yaml) -> Option<(String, String, String)> {
+    let show = |v: &Yaml| serde_json::to_value(v).map_or("?".into(), |j| scalar(&j));
     match (recorded, fresh) {
-        (Value::Object(a), Value::Object(b)) => {
+        (Yaml::Mapping(a), Yaml::Mapping(b)) => {
             for (k, va) in a {
+                let key = k.as_str().map_or_else(|| show(k), str::to_string);
                 let p = if path.is_empty() {
-                    k.clone()
+                    key
                 } else {
-                    format!("{path}.{k}")
+                    format!("{path}.{key}")
                 };
                 match b.get(k) {
                     Some(vb) => {
@@ -170,12 +182,12 @@ fn first_difference(path: &str, recorded: &Value, fresh: &Value) -> Option<(Stri
                             return Some(d);
                         }
                     }
-                    None => return Some((p, va.to_string(), "(absent)".into())),
+                    None => return Some((p, show(va), "(absent)".into())),
                 }
             }
             None
         }
-        (Value::Array(a), Value::Array(b)) => {
+        (Yaml::Sequence(a), Yaml::Sequence(b)) => {
             for (i, (va, vb)) in a.iter().zip(b).enumerate() {
                 if let Some(d) = first_difference(&format!("{path}[{i}]"), va, vb) {
                     return Some(d);
@@ -189,7 +201,7 @@ fn first_difference(path: &str, recorded: &Value, fresh: &Value) -> Option<(Stri
                 )
             })
         }
-        _ => (recorded != fresh).then(|| (path.to_string(), recorded.to_string(), fresh.to_string())),
+        _ => (show(recorded) != show(fresh)).then(|| (path.to_string(), show(recorded), show(fresh))),
     }
 }
 
@@ -226,8 +238,8 @@ fn compare<M: RosMessage + Serialize + DeserializeOwned>(
         }
     };
     let (a, b) = (
-        serde_json::to_value(&recorded).unwrap_or(Value::Null),
-        serde_json::to_value(fresh).unwrap_or(Value::Null),
+        serde_norway::to_value(&recorded).unwrap_or(Yaml::Null),
+        serde_norway::to_value(fresh).unwrap_or(Yaml::Null),
     );
     Err(match first_difference("", &a, &b) {
         Some((field, r, s)) => mismatch(field, r, s),
