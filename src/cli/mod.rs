@@ -113,7 +113,9 @@ pub fn main() -> ExitCode {
             record.as_deref().map(|p| (p, record_hz)),
         ),
         Command::Check { scene } => run::check(&scene),
-        Command::Resim { file, scene, out } => resim::resim(&file, scene.as_deref(), out.as_deref()),
+        Command::Resim { file, scene, out } => {
+            resim::resim(&file, scene.as_deref(), out.as_deref())
+        }
         Command::Node {
             scenes,
             namespaces,

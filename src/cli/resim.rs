@@ -13,8 +13,8 @@ use std::path::Path;
 pub fn resim(file: &Path, scene: Option<&Path>, out: Option<&Path>) -> Result<(), Box<dyn Error>> {
     let rec = Recording::read(file)?;
     let scene = scene.map(Scene::load).transpose()?;
-    let report = resimulate(&rec, scene.as_ref())
-        .map_err(|e| format!("{}: {e}", file.display()))?;
+    let report =
+        resimulate(&rec, scene.as_ref()).map_err(|e| format!("{}: {e}", file.display()))?;
     print_report(file, &report);
     if let Some(out) = out {
         let json = serde_json::to_string_pretty(&report)?;

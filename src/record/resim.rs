@@ -128,7 +128,8 @@ struct Robot {
     info: ResimRobot,
 }
 
-const OBSERVATION_LEAVES: [&str; 5] = ["pose", "leg_span", "applied_field", "body_state", "markers"];
+const OBSERVATION_LEAVES: [&str; 5] =
+    ["pose", "leg_span", "applied_field", "body_state", "markers"];
 const INPUT_LEAVES: [&str; 3] = ["light", "field", "magnetic_field"];
 
 fn expected_type(leaf: &str) -> String {
@@ -201,7 +202,9 @@ fn first_difference(path: &str, recorded: &Yaml, fresh: &Yaml) -> Option<(String
                 )
             })
         }
-        _ => (show(recorded) != show(fresh)).then(|| (path.to_string(), show(recorded), show(fresh))),
+        _ => {
+            (show(recorded) != show(fresh)).then(|| (path.to_string(), show(recorded), show(fresh)))
+        }
     }
 }
 
@@ -306,7 +309,8 @@ pub fn resim(rec: &Recording, scene_override: Option<&Scene>) -> Result<ResimRep
             None => {
                 let own = format!("{}.scene.yaml", ns.trim_matches('/'));
                 let text = if metas.len() == 1 {
-                    rec.attachment("scene.yaml").or_else(|| rec.attachment(&own))
+                    rec.attachment("scene.yaml")
+                        .or_else(|| rec.attachment(&own))
                 } else {
                     rec.attachment(&own)
                 }
@@ -354,9 +358,10 @@ pub fn resim(rec: &Recording, scene_override: Option<&Scene>) -> Result<ResimRep
                 .map(|s| serde_json::to_string(&s).unwrap_or_default())
                 .map_err(|e| ResimError(format!("{ns}: {e}")))
         };
-        let drive = match hint.into_iter().find(|&d| {
-            decisions(d).is_ok_and(|s| s == recorded_submodels)
-        }) {
+        let drive = match hint
+            .into_iter()
+            .find(|&d| decisions(d).is_ok_and(|s| s == recorded_submodels))
+        {
             Some(d) => d,
             None => {
                 notes.push(format!(
@@ -405,21 +410,21 @@ pub fn resim(rec: &Recording, scene_override: Option<&Scene>) -> Result<ResimRep
             })
             .collect();
         robots.push(Robot {
-                base_frame: convert::base_link_frame(&ns),
-                info: ResimRobot {
-                    namespace: ns.clone(),
-                    scene: scene.name.clone(),
-                    drive: drive_name(drive).into(),
-                    steps: 0,
-                    commands_accepted: 0,
-                    commands_rejected: 0,
-                },
-                ns,
-                sim,
-                observations,
-                outcomes,
-                inputs,
-            });
+            base_frame: convert::base_link_frame(&ns),
+            info: ResimRobot {
+                namespace: ns.clone(),
+                scene: scene.name.clone(),
+                drive: drive_name(drive).into(),
+                steps: 0,
+                commands_accepted: 0,
+                commands_rejected: 0,
+            },
+            ns,
+            sim,
+            observations,
+            outcomes,
+            inputs,
+        });
     }
     check_type("/tf", &TFMessage::type_name())?;
     check_type("/clock", &Clock::type_name())?;
@@ -433,8 +438,7 @@ pub fn resim(rec: &Recording, scene_override: Option<&Scene>) -> Result<ResimRep
         let compared = *t == "/tf"
             || *t == "/clock"
             || robots.iter().any(|r| {
-                r.observations.iter().any(|o| o == t)
-                    || topic(&r.ns, "command_outcomes") == *t
+                r.observations.iter().any(|o| o == t) || topic(&r.ns, "command_outcomes") == *t
             });
         if compared {
             if !t.ends_with("/command_outcomes") {
@@ -654,7 +658,8 @@ fn reapply(
                 .and_then(|v| v.get(i))
                 .map(|&j| &rec.messages[j].data)
                 .ok_or_else(|| bad(format!("input {i} of {input}, which is not recorded")))?;
-            let undecodable = |e: crate::ros::cdr::CdrError| bad(format!("input {i} of {input}: {e}"));
+            let undecodable =
+                |e: crate::ros::cdr::CdrError| bad(format!("input {i} of {input}: {e}"));
             match leaf.as_str() {
                 "light" => {
                     let msg: LightCommand = from_cdr(payload).map_err(undecodable)?;
