@@ -280,6 +280,8 @@ fn steering_program_turns_the_walker() {
         .map(|w| heading(w[1]) - heading(w[0]))
         .collect();
     eprintln!("turn per increment (commanded 30°): {turns:.1?} deg");
+    // Each increment turns clearly (well above the ≈1° heading wobble of the rocking gait)
+    // and at most a little past its commanded 30° (the bias aligns the body and stops).
     for t in &turns {
         assert!(*t > 5.0 && *t < 35.0, "increment turned {t} deg");
     }

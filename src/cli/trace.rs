@@ -1,6 +1,7 @@
 //! `--trace FILE.csv`: the observation time series as CSV, one row per interval.
 
 use crate::sim::observation::Observation;
+use crate::sim::schedule::Every;
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::Path;
@@ -12,8 +13,7 @@ const HEADER: &str = "time_s,centroid_x_m,centroid_y_m,centroid_z_m,heading_rad,
 /// A CSV writer that keeps one row per `interval_s` of sim time.
 pub struct Trace {
     out: BufWriter<File>,
-    interval_s: f64,
-    next_s: f64,
+    schedule: Every,
 }
 
 impl Trace {
@@ -30,19 +30,17 @@ impl Trace {
         writeln!(out, "{HEADER}").map_err(|e| e.to_string())?;
         Ok(Trace {
             out,
-            interval_s,
-            next_s: 0.0,
+            schedule: Every::period(interval_s),
         })
     }
 
-    /// Whether a row is due at sim time `t_s`.
-    pub fn due(&self, t_s: f64) -> bool {
-        t_s + 1e-9 >= self.next_s
+    /// Whether a row is due at sim time `t_s` (then the next one is scheduled).
+    pub fn due(&mut self, t_s: f64) -> bool {
+        self.schedule.due(t_s)
     }
 
-    /// Write one row and schedule the next.
+    /// Write one row.
     pub fn write(&mut self, o: &Observation) -> std::io::Result<()> {
-        self.next_s += self.interval_s;
         let c = o.centroid_m;
         let b = o.field_t;
         writeln!(

@@ -39,6 +39,7 @@ use crate::ros::messages::{
 use crate::ros::node::WORLD_FRAME;
 use crate::scene::Scene;
 use crate::sim::Simulation;
+use crate::sim::schedule::Every;
 use std::collections::BTreeMap;
 use std::path::Path;
 pub use writer::{FLUSH_EVERY, Qos, RecordError, RecordSummary, Recorder};
@@ -73,34 +74,6 @@ impl Rates {
             body_hz: (state_hz / 5.0).min(10.0),
             diagnostics_hz: 1.0,
         }
-    }
-}
-
-/// A schedule of instants in sim time (the first at t = 0).
-#[derive(Debug, Clone)]
-pub struct Every {
-    period_s: f64,
-    next_s: f64,
-}
-
-impl Every {
-    /// Every `1 / rate_hz` seconds.
-    pub fn new(rate_hz: f64) -> Self {
-        Every {
-            period_s: 1.0 / rate_hz,
-            next_s: 0.0,
-        }
-    }
-
-    /// Whether an instant has come at `t_s` (then the next one is scheduled).
-    pub fn due(&mut self, t_s: f64) -> bool {
-        if t_s + 1e-9 < self.next_s {
-            return false;
-        }
-        while self.next_s <= t_s + 1e-9 {
-            self.next_s += self.period_s;
-        }
-        true
     }
 }
 

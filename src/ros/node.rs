@@ -18,6 +18,7 @@ use super::messages::{
 use crate::record::{self, Recorder, RobotRecording};
 use crate::scene::Scene;
 use crate::sim::Simulation;
+use crate::sim::schedule::Every;
 use crate::sim::submodels::Drive;
 use ros2_client::{
     Context, ContextOptions, MessageTypeName, Name, Node, NodeName, NodeOptions, Publisher,
@@ -305,31 +306,6 @@ where
         }
     }
     Ok(())
-}
-
-/// A schedule of publish instants in sim time.
-struct Every {
-    period_s: f64,
-    next_s: f64,
-}
-
-impl Every {
-    fn new(rate_hz: f64) -> Self {
-        Every {
-            period_s: 1.0 / rate_hz,
-            next_s: 0.0,
-        }
-    }
-
-    fn due(&mut self, t_s: f64) -> bool {
-        if t_s + 1e-9 < self.next_s {
-            return false;
-        }
-        while self.next_s <= t_s + 1e-9 {
-            self.next_s += self.period_s;
-        }
-        true
-    }
 }
 
 /// Run the node until the duration is reached or SIGINT/SIGTERM arrives.

@@ -4,6 +4,7 @@
 pub mod build;
 pub mod chemistry;
 pub mod observation;
+pub mod schedule;
 pub mod submodels;
 
 use crate::model::body::Body;
