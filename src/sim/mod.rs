@@ -3,6 +3,7 @@
 
 pub mod build;
 pub mod chemistry;
+pub mod lockstep;
 pub mod observation;
 pub mod schedule;
 pub mod submodels;
