@@ -8,3 +8,4 @@ pub mod record;
 pub mod ros;
 pub mod scene;
 pub mod sim;
+pub mod view;

@@ -1,11 +1,13 @@
-//! Command-line adapter: `gelsim run`, `gelsim check` and `gelsim node`.
+//! Command-line adapter: `gelsim run`, `check`, `node`, `resim` and `replay`.
 
 mod node;
 mod progress;
+mod replay;
 mod resim;
 mod run;
 mod trace;
 
+use crate::view;
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -86,6 +88,21 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// Show a recording in Rerun: the body, floor, field, lights and path in 3D and the
+    /// time series, on the sim_time timeline, with a default layout.
+    Replay {
+        /// The recording (MCAP, from `gelsim run --record` or `gelsim node`).
+        file: PathBuf,
+        /// Save to this .rrd file (open it with `rerun OUT.rrd`).
+        #[arg(long, group = "sink")]
+        rrd: Option<PathBuf>,
+        /// Stream to a running viewer: host:port or a rerun+http://…/proxy URL.
+        #[arg(long, group = "sink")]
+        connect: Option<String>,
+        /// Start a viewer (`rerun` on PATH) and stream to it (the default).
+        #[arg(long, group = "sink")]
+        spawn: bool,
+    },
     /// Validate a scene and print which sub-models will run and why.
     Check {
         /// Scene file (YAML).
@@ -113,6 +130,12 @@ pub fn main() -> ExitCode {
             record.as_deref().map(|p| (p, record_hz)),
         ),
         Command::Check { scene } => run::check(&scene),
+        Command::Replay {
+            file,
+            rrd,
+            connect,
+            spawn: _,
+        } => replay::replay(&file, &view::Sink::from_choice(rrd, connect)),
         Command::Resim { file, scene, out } => {
             resim::resim(&file, scene.as_deref(), out.as_deref())
         }

@@ -161,8 +161,26 @@ impl Recording {
             .map(|(_, d)| d.as_slice())
     }
 
+    /// The scene attached for the robot in namespace `ns`, of `robots` recorded: its own
+    /// `<ns>.scene.yaml`, or in a one-robot recording `scene.yaml`.
+    pub fn robot_scene(&self, ns: &str, robots: usize) -> Option<&[u8]> {
+        let own = robot_scene_name(ns);
+        match robots {
+            1 => self
+                .attachment("scene.yaml")
+                .or_else(|| self.attachment(&own)),
+            _ => self.attachment(&own),
+        }
+    }
+
     /// The channel of `topic`.
     pub fn channel(&self, topic: &str) -> Option<&RecordedChannel> {
         self.channels.iter().find(|c| c.topic == topic)
     }
+}
+
+/// Name of the scene attachment of the robot in namespace `ns` in a several-robot
+/// recording.
+pub fn robot_scene_name(ns: &str) -> String {
+    format!("{}.scene.yaml", ns.trim_matches('/'))
 }

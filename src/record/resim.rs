@@ -17,7 +17,7 @@
 //!   `command_outcomes`, `/tf`, `/clock`. Not compared: `/diagnostics` (wall-clock
 //!   values). Inputs (`<ns>/light`, `field`, `magnetic_field`) are re-applied.
 
-use super::read::{RecordedMessage, Recording};
+use super::read::{RecordedMessage, Recording, robot_scene_name};
 use super::writer::time_ns;
 use super::{outcome_message, topic};
 use crate::ros::cdr::{from_cdr, to_cdr};
@@ -307,16 +307,10 @@ pub fn resim(rec: &Recording, scene_override: Option<&Scene>) -> Result<ResimRep
         let scene = match scene_override {
             Some(s) => s.clone(),
             None => {
-                let own = format!("{}.scene.yaml", ns.trim_matches('/'));
-                let text = if metas.len() == 1 {
-                    rec.attachment("scene.yaml")
-                        .or_else(|| rec.attachment(&own))
-                } else {
-                    rec.attachment(&own)
-                }
-                .ok_or_else(|| {
+                let text = rec.robot_scene(&ns, metas.len()).ok_or_else(|| {
                     ResimError(format!(
-                        "the recording has no scene attachment for robot {ns} (scene.yaml or {own})"
+                        "the recording has no scene attachment for robot {ns} (scene.yaml or {})",
+                        robot_scene_name(&ns)
                     ))
                 })?;
                 let text = String::from_utf8_lossy(text);

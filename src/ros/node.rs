@@ -337,7 +337,7 @@ pub fn run(config: &NodeConfig) -> Result<(), Box<dyn Error>> {
             let name = if config.robots.len() == 1 {
                 "scene.yaml".to_string()
             } else {
-                format!("{}.scene.yaml", ns.trim_matches('/'))
+                record::read::robot_scene_name(ns)
             };
             rec.attach(&name, "application/yaml", 0.0, scene.to_yaml().as_bytes())?;
             rec.metadata(
