@@ -6,6 +6,7 @@ mod resim;
 mod run;
 mod trace;
 
+use crate::ros::node::RecordTo;
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -37,7 +38,8 @@ enum Command {
         #[arg(long, default_value_t = 0.1)]
         trace_interval: f64,
         /// Record every observation to this MCAP file (ROS 2 layout: ros2msg schemas,
-        /// CDR payloads; the scene attached). Ctrl-C finishes the file and stops.
+        /// CDR payloads; the scene attached). SIGINT (Ctrl-C), SIGTERM or SIGHUP then
+        /// stop the run early with the file finished (exit 0).
         #[arg(long)]
         record: Option<PathBuf>,
         /// Recording rate of pose, leg_span, /tf, /clock and applied_field, Hz of sim
@@ -70,9 +72,17 @@ enum Command {
         #[arg(long, default_value_t = 10.0)]
         body_hz: f64,
         /// Record everything published and every command received (with its outcome)
-        /// to this MCAP file (ROS 2 layout); Ctrl-C finishes it cleanly.
-        #[arg(long)]
+        /// to this MCAP file (ROS 2 layout) instead of the default file in --record-dir.
+        /// SIGINT (Ctrl-C), SIGTERM or SIGHUP finish it and stop the node (exit 0).
+        #[arg(long, conflicts_with_all = ["record_dir", "no_record"])]
         record: Option<PathBuf>,
+        /// Folder of the default recording `<namespaces>-<UTC start, YYYYMMDDTHHMMSSZ>.mcap`
+        /// (created if missing; relative to the working directory).
+        #[arg(long, default_value = "recordings", conflicts_with = "no_record")]
+        record_dir: PathBuf,
+        /// Do not record.
+        #[arg(long)]
+        no_record: bool,
     },
     /// Re-simulate a recording: rebuild its scene, re-apply its commands, and check that
     /// every recorded observation is reproduced bit for bit (exit 1 at the first mismatch).
@@ -95,6 +105,7 @@ enum Command {
 
 /// Entry point of the `gelsim` binary.
 pub fn main() -> ExitCode {
+    ignore_file_size_signal();
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Run {
@@ -125,6 +136,8 @@ pub fn main() -> ExitCode {
             state_hz,
             body_hz,
             record,
+            record_dir,
+            no_record,
         } => node::node(
             &scenes,
             &namespaces,
@@ -133,7 +146,11 @@ pub fn main() -> ExitCode {
             duration,
             state_hz,
             body_hz,
-            record,
+            match (record, no_record) {
+                (_, true) => RecordTo::Off,
+                (Some(file), false) => RecordTo::File(file),
+                (None, false) => RecordTo::Folder(record_dir),
+            },
         ),
     };
     match result {
@@ -142,5 +159,16 @@ pub fn main() -> ExitCode {
             eprintln!("error: {e}");
             ExitCode::from(2)
         }
+    }
+}
+
+/// A file-size limit (`ulimit -f`) then fails the write with EFBIG, reported like a full
+/// disk, instead of killing the process with SIGXFSZ mid-record.
+fn ignore_file_size_signal() {
+    #[cfg(unix)]
+    // SAFETY: sets SIGXFSZ's disposition to "ignore" (no handler runs), before any other
+    // thread exists.
+    unsafe {
+        libc::signal(libc::SIGXFSZ, libc::SIG_IGN);
     }
 }

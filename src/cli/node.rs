@@ -1,6 +1,6 @@
 //! `gelsim node`: parse the options, load the scenes, run the ROS 2 node.
 
-use crate::ros::node::{NodeConfig, Pacing, PublishRates, run};
+use crate::ros::node::{NodeConfig, Pacing, PublishRates, RecordTo, run};
 use crate::scene::Scene;
 use std::error::Error;
 use std::path::PathBuf;
@@ -35,7 +35,7 @@ pub fn node(
     duration: Option<f64>,
     state_hz: f64,
     body_hz: f64,
-    record: Option<PathBuf>,
+    record: RecordTo,
 ) -> Result<(), Box<dyn Error>> {
     if namespaces.len() > scenes.len() {
         return Err(format!(

@@ -25,6 +25,8 @@ pub struct Summary {
     pub wall_time_s: f64,
     /// Sim time per wall time.
     pub real_time_factor: f64,
+    /// Stopped early by SIGINT, SIGTERM or SIGHUP (while recording; the file is finished).
+    pub interrupted: bool,
     /// Final observation (pose, leg span, limb curvatures).
     pub final_state: Observation,
     /// Sub-model decisions.
@@ -103,7 +105,8 @@ pub fn run(
         )?),
         None => None,
     };
-    // While recording, SIGINT/SIGTERM end the run early and the file is finished cleanly.
+    // While recording, SIGINT, SIGTERM or SIGHUP end the run early: the file is finished
+    // and the run ends as if its duration were up (exit 0, `interrupted` in the summary).
     let stop = Arc::new(AtomicBool::new(false));
     if recording.is_some() {
         let stop = stop.clone();
@@ -120,7 +123,6 @@ pub fn run(
     let mut progress = Progress::new(duration_s);
     let started = Instant::now();
     let mut trace_error = None;
-    let mut record_error = None;
     let mut observe = |sim: &Simulation| {
         if let Some(t) = &mut trace
             && t.due(sim.time_s())
@@ -128,45 +130,51 @@ pub fn run(
         {
             trace_error.get_or_insert(e);
         }
-        if let Some((rec, robot)) = &mut recording
-            && record_error.is_none()
-            && let Err(e) = robot.observe(rec, sim, started.elapsed().as_secs_f64())
-        {
-            record_error = Some(e);
+        match &mut recording {
+            Some((rec, robot)) => robot.observe(rec, sim, started.elapsed().as_secs_f64()),
+            None => Ok(()),
         }
     };
-    observe(&sim);
-    let result = (|| {
-        while sim.time_s() + 0.5 * sim.dt_s() < duration_s {
-            sim.step()?;
-            progress.update(sim.time_s());
-            observe(&sim);
-            if stop.load(Ordering::SeqCst) {
-                eprintln!("interrupted at t = {:.3} s sim", sim.time_s());
-                break;
-            }
+    // A failed recording write stops the run at once: the file is left as it was (what
+    // was flushed reads), never finished past the torn record.
+    let mut record_error = observe(&sim).err();
+    let mut diverged = None;
+    let mut interrupted = false;
+    while record_error.is_none() && sim.time_s() + 0.5 * sim.dt_s() < duration_s {
+        if let Err(e) = sim.step() {
+            diverged = Some(e);
+            break;
         }
-        Ok::<(), crate::sim::SimError>(())
-    })();
+        progress.update(sim.time_s());
+        record_error = observe(&sim).err();
+        if stop.load(Ordering::SeqCst) {
+            eprintln!("interrupted at t = {:.3} s sim", sim.time_s());
+            interrupted = true;
+            break;
+        }
+    }
     progress.finish();
+    if let Some(e) = record_error {
+        return Err(format!("{e}; run stopped at t = {:.3} s sim", sim.time_s()).into());
+    }
     if let Some(e) = trace_error {
         return Err(format!("trace: {e}").into());
     }
     if let Some(t) = trace {
         t.finish()?;
     }
-    if let Some(e) = record_error {
-        return Err(e.into());
-    }
     // A diverged run is still recorded up to the divergence.
     let recording = recording.map(|(rec, _)| rec.finish()).transpose()?;
-    result?;
+    if let Some(e) = diverged {
+        return Err(e.into());
+    }
     let wall = started.elapsed().as_secs_f64();
     let summary = Summary {
         scene: scene.name.clone(),
         sim_time_s: sim.time_s(),
         wall_time_s: wall,
         real_time_factor: sim.time_s() / wall.max(1e-9),
+        interrupted,
         final_state: sim.observe(),
         submodels: sim.submodels().clone(),
         solver: sim.health(),

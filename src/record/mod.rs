@@ -367,9 +367,9 @@ pub fn outcome_message(
 }
 
 /// Open `path` for a run of `scene` (as read from `scene_file`) in namespace `ns`: the
-/// file is created (an unwritable path fails here, before anything runs), the scene is
-/// attached as `scene.yaml` and the `gelsim` metadata written, and the robot's topics
-/// declared.
+/// file is created, the scene is attached as `scene.yaml` and the `gelsim` metadata
+/// written, the robot's topics declared, and all of it flushed (so an unwritable path or
+/// a full disk fails here, before anything runs).
 pub fn start_run(
     path: &Path,
     scene: &Scene,
@@ -386,5 +386,6 @@ pub fn start_run(
         run_metadata(scene, Some(scene_file), sim, ns, rates),
     )?;
     let robot = RobotRecording::new(&mut rec, ns, rates)?;
+    rec.flush()?;
     Ok((rec, robot))
 }

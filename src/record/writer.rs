@@ -12,6 +12,9 @@
 //!   summary is missing: readers stream the data section, `mcap recover` rewrites it
 //!   whole). [`Recorder::finish`] writes the summary; dropping a recorder without it
 //!   still tries to finish, but swallows errors.
+//! - A failed write (full disk, file-size limit) is final: `StopAtFailure` refuses every
+//!   later write, seek and flush, so nothing (not even the summary a drop would write)
+//!   lands after the torn record and what was flushed before stays readable.
 
 use crate::ros::cdr;
 use crate::ros::messages::{RosMessage, Time};
@@ -21,7 +24,7 @@ use mcap::{Attachment, WriteOptions, Writer};
 use serde::Serialize;
 use std::collections::{BTreeMap, HashMap};
 use std::fs::File;
-use std::io::BufWriter;
+use std::io::{self, BufWriter, Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
@@ -40,7 +43,7 @@ pub enum RecordError {
         source: std::io::Error,
     },
     /// Writing failed (a full disk, an I/O error); what was flushed before stays readable.
-    #[error("recording to {path} failed: {source}")]
+    #[error("recording to {path} failed: {}", cause(source))]
     Write {
         /// The file.
         path: PathBuf,
@@ -69,6 +72,57 @@ pub enum RecordError {
         /// The other type.
         requested: String,
     },
+}
+
+/// The OS's words for an I/O failure (mcap's own `Io` message omits them).
+fn cause(e: &mcap::McapError) -> String {
+    match e {
+        mcap::McapError::Io(io) => io.to_string(),
+        other => other.to_string(),
+    }
+}
+
+/// A file that stops at its first failed write: every later write, flush or seek fails
+/// with the first error's kind and text, without touching the file (an interrupted call,
+/// which is retried, does not count). Sits under the
+/// [`BufWriter`], so neither the buffer's nor mcap's clean-up on drop can append to a file
+/// whose last record is torn.
+#[derive(Debug)]
+struct StopAtFailure {
+    file: File,
+    failed: Option<(io::ErrorKind, String)>,
+}
+
+impl StopAtFailure {
+    fn guard<T>(&mut self, op: impl FnOnce(&mut File) -> io::Result<T>) -> io::Result<T> {
+        if let Some((kind, text)) = &self.failed {
+            return Err(io::Error::new(
+                *kind,
+                format!("an earlier write failed: {text}"),
+            ));
+        }
+        op(&mut self.file).inspect_err(|e| {
+            if e.kind() != io::ErrorKind::Interrupted {
+                self.failed = Some((e.kind(), e.to_string()));
+            }
+        })
+    }
+}
+
+impl Write for StopAtFailure {
+    fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+        self.guard(|f| f.write(buf))
+    }
+
+    fn flush(&mut self) -> io::Result<()> {
+        self.guard(|f| f.flush())
+    }
+}
+
+impl Seek for StopAtFailure {
+    fn seek(&mut self, pos: SeekFrom) -> io::Result<u64> {
+        self.guard(|f| f.seek(pos))
+    }
 }
 
 /// The QoS a topic was offered with, as rosbag2 records it.
@@ -139,7 +193,7 @@ pub struct RecordSummary {
 /// An MCAP file being written in the ROS 2 layout.
 pub struct Recorder {
     path: PathBuf,
-    writer: Writer<BufWriter<File>>,
+    writer: Writer<BufWriter<StopAtFailure>>,
     topics: HashMap<String, Topic>,
     schemas: HashMap<String, u16>,
     buf: Vec<u8>,
@@ -157,10 +211,24 @@ pub fn time_ns(t_s: f64) -> u64 {
 impl Recorder {
     /// Create (or truncate) `path`; fails, naming the path, when it cannot be written.
     pub fn create(path: &Path) -> Result<Self, RecordError> {
-        let file = File::create(path).map_err(|source| RecordError::Create {
+        Self::open(
+            path,
+            File::options().write(true).create(true).truncate(true),
+        )
+    }
+
+    /// Create `path`, which must not exist yet (an existing file fails with
+    /// [`io::ErrorKind::AlreadyExists`] and is left alone).
+    fn create_new(path: &Path) -> Result<Self, RecordError> {
+        Self::open(path, File::options().write(true).create_new(true))
+    }
+
+    fn open(path: &Path, options: &std::fs::OpenOptions) -> Result<Self, RecordError> {
+        let file = options.open(path).map_err(|source| RecordError::Create {
             path: path.to_path_buf(),
             source,
         })?;
+        let file = StopAtFailure { file, failed: None };
         let writer = WriteOptions::new()
             .profile("ros2")
             .library(format!("gelsim {}", env!("CARGO_PKG_VERSION")))
@@ -180,6 +248,36 @@ impl Recorder {
             flushes: 0,
             time_range_ns: None,
         })
+    }
+
+    /// Create `<dir>/<stem>-<start as YYYYMMDDTHHMMSSZ, UTC>.mcap`, the folder too if
+    /// missing; `-2`, `-3`, … is appended while a file of that name exists (two runs
+    /// started in the same second never share a file).
+    pub fn create_in(
+        dir: &Path,
+        stem: &str,
+        start: chrono::DateTime<chrono::Utc>,
+    ) -> Result<Self, RecordError> {
+        std::fs::create_dir_all(dir).map_err(|source| RecordError::Create {
+            path: dir.to_path_buf(),
+            source,
+        })?;
+        let name = format!("{stem}-{}", start.format("%Y%m%dT%H%M%SZ"));
+        let mut attempt = 1;
+        loop {
+            let file = match attempt {
+                1 => format!("{name}.mcap"),
+                n => format!("{name}-{n}.mcap"),
+            };
+            match Self::create_new(&dir.join(file)) {
+                Err(RecordError::Create { source, .. })
+                    if source.kind() == io::ErrorKind::AlreadyExists =>
+                {
+                    attempt += 1
+                }
+                other => return other,
+            }
+        }
     }
 
     /// The file being written.
@@ -395,7 +493,8 @@ impl Recorder {
             .writer
             .into_inner()
             .into_inner()
-            .map_err(|e| io(e.into_error()))?;
+            .map_err(|e| io(e.into_error()))?
+            .file;
         file.sync_all().map_err(io)?;
         let bytes = file.metadata().map_err(io)?.len();
         Ok(RecordSummary { bytes, ..summary })

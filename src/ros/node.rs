@@ -12,10 +12,10 @@ use super::convert;
 use super::diagnostics::CommandTally;
 use super::markers::body_markers;
 use super::messages::{
-    BodyState, Clock, DiagnosticArray, DiagnosticStatus, FieldCommand, LegSpan, LightCommand,
-    MagneticField, MarkerArray, PoseStamped, RosMessage, TFMessage,
+    BodyState, Clock, DiagnosticArray, DiagnosticStatus, FieldCommand, KeyValue, LegSpan,
+    LightCommand, MagneticField, MarkerArray, PoseStamped, RosMessage, TFMessage,
 };
-use crate::record::{self, Recorder, RobotRecording};
+use crate::record::{self, RecordError, Recorder, RobotRecording};
 use crate::scene::Scene;
 use crate::sim::Simulation;
 use crate::sim::schedule::Every;
@@ -27,6 +27,7 @@ use ros2_client::{
 };
 use serde::{Serialize, de::DeserializeOwned};
 use std::error::Error;
+use std::path::PathBuf;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
@@ -78,24 +79,87 @@ pub struct NodeConfig {
     pub domain_id: u16,
     /// Publish rates.
     pub rates: PublishRates,
-    /// Stop after this much sim time, s (`None`: until SIGINT/SIGTERM).
+    /// Stop after this much sim time, s (`None`: until SIGINT/SIGTERM/SIGHUP).
     pub duration_s: Option<f64>,
-    /// Record everything published and every command received (with its outcome) to
-    /// this MCAP file (see `crate::record`).
-    pub record: Option<std::path::PathBuf>,
+    /// Where everything published and every command received (with its outcome) is
+    /// recorded (see `crate::record`).
+    pub record: RecordTo,
 }
 
-/// Write `msg` to the recording, if there is one.
-fn record<M: RosMessage>(
-    rec: &mut Option<Recorder>,
-    topic: &str,
-    time_s: f64,
-    msg: &M,
-) -> Result<(), Box<dyn Error>> {
-    if let Some(rec) = rec {
-        rec.write(topic, time_s, msg)?;
+/// Where `gelsim node` records.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum RecordTo {
+    /// Nowhere.
+    Off,
+    /// This MCAP file (created or truncated).
+    File(PathBuf),
+    /// `<folder>/<namespaces>-<UTC start time>.mcap` (see [`Recorder::create_in`]).
+    Folder(PathBuf),
+}
+
+/// The node's recording. A failed write ends it (the file keeps what was flushed before;
+/// nothing more is written to it) while the simulation goes on: a full disk must not take
+/// the robots away from the ROS graph driving them. The failure is reported on stderr at
+/// once, on /diagnostics from then on, and in the exit status.
+enum Recording {
+    Off,
+    On(Recorder),
+    Failed { error: RecordError, at_s: f64 },
+}
+
+impl Recording {
+    /// Run `write` on the recorder, if recording; a failure at sim time `time_s` ends
+    /// the recording.
+    fn with(&mut self, time_s: f64, write: impl FnOnce(&mut Recorder) -> Result<(), RecordError>) {
+        if let Recording::On(rec) = self
+            && let Err(error) = write(rec)
+        {
+            eprintln!(
+                "error: {error} at t = {time_s:.3} s sim; recording stopped, the simulation goes on"
+            );
+            *self = Recording::Failed {
+                error,
+                at_s: time_s,
+            };
+        }
     }
-    Ok(())
+
+    /// Record `msg` on `topic` at sim time `time_s`.
+    fn write<M: RosMessage>(&mut self, topic: &str, time_s: f64, msg: &M) {
+        self.with(time_s, |rec| rec.write(topic, time_s, msg));
+    }
+
+    /// The recorder's status on /diagnostics (none when not recording): OK with the file
+    /// and the message count, or ERROR with the failure.
+    fn status(&self) -> Option<DiagnosticStatus> {
+        let value = |key: &str, value: String| KeyValue {
+            key: key.into(),
+            value,
+        };
+        let (level, message, values) = match self {
+            Recording::Off => return None,
+            Recording::On(rec) => (
+                DiagnosticStatus::OK,
+                "recording".to_string(),
+                vec![
+                    value("file", rec.path().display().to_string()),
+                    value("messages", rec.counts().values().sum::<u64>().to_string()),
+                ],
+            ),
+            Recording::Failed { error, at_s } => (
+                DiagnosticStatus::ERROR,
+                format!("recording stopped: {error}"),
+                vec![value("failed_at_sim_time_s", format!("{at_s:.6}"))],
+            ),
+        };
+        Some(DiagnosticStatus {
+            level,
+            name: "gelsim: recording".into(),
+            message,
+            hardware_id: "gelsim".into(),
+            values,
+        })
+    }
 }
 
 /// ROS name and type of a topic `name` (absolute, e.g. `/walker1/pose`) carrying `M`.
@@ -179,7 +243,7 @@ impl Robot {
 
     /// Apply every command that has arrived; count and report the rejected ones (and
     /// record each with its outcome).
-    fn take_commands(&mut self, rec: &mut Option<Recorder>) -> Result<(), Box<dyn Error>> {
+    fn take_commands(&mut self, rec: &mut Recording) {
         let t = self.sim.time_s();
         let mut outcomes = Vec::new();
         let sim = &self.sim;
@@ -194,7 +258,7 @@ impl Robot {
             |m| {
                 convert::light_command(m, sim.light_direction(&m.source)).map_err(|e| e.to_string())
             },
-        )?;
+        );
         take(
             &self.field,
             "field",
@@ -203,7 +267,7 @@ impl Robot {
             recording,
             &mut outcomes,
             |m| convert::field_command(m).map_err(|e| e.to_string()),
-        )?;
+        );
         take(
             &self.magnetic_field,
             "magnetic_field",
@@ -212,12 +276,14 @@ impl Robot {
             recording,
             &mut outcomes,
             |m| Ok(convert::magnetic_field_command(m)),
-        )?;
+        );
         for (topic, had_input, outcome) in outcomes {
             let result =
                 outcome.and_then(|command| self.sim.apply(command).map_err(|e| e.to_string()));
-            if let (Some(rec), Some(r)) = (rec.as_mut(), self.recording.as_mut()) {
-                r.command_outcome(rec, t, topic, had_input, &result)?;
+            if let Some(r) = self.recording.as_mut() {
+                rec.with(t, |rec| {
+                    r.command_outcome(rec, t, topic, had_input, &result)
+                });
             }
             self.commands.count(topic, &result);
             if let Err(reason) = &result {
@@ -227,24 +293,22 @@ impl Robot {
                 );
             }
         }
-        Ok(())
     }
 
-    fn publish_state(&self, rec: &mut Option<Recorder>) -> Result<(), Box<dyn Error>> {
+    fn publish_state(&self, rec: &mut Recording) -> Result<(), Box<dyn Error>> {
         let o = self.sim.observe();
         let ns = &self.namespace;
         let pose = convert::pose_stamped(&o, WORLD_FRAME);
         let span = convert::leg_span(&o, &self.base_frame());
-        record(rec, &record::topic(ns, "pose"), o.time_s, &pose)?;
-        record(rec, &record::topic(ns, "leg_span"), o.time_s, &span)?;
+        rec.write(&record::topic(ns, "pose"), o.time_s, &pose);
+        rec.write(&record::topic(ns, "leg_span"), o.time_s, &span);
         // Not published (the node's field input is `<ns>/magnetic_field`), but recorded
         // so that a node recording holds what a `gelsim run` recording does.
-        record(
-            rec,
+        rec.write(
             &record::topic(ns, "applied_field"),
             o.time_s,
             &convert::magnetic_field(&o, WORLD_FRAME),
-        )?;
+        );
         self.pose
             .publish(pose)
             .map_err(|e| format!("{}/pose: {e:?}", self.namespace))?;
@@ -254,14 +318,14 @@ impl Robot {
         Ok(())
     }
 
-    fn publish_body(&self, rec: &mut Option<Recorder>) -> Result<(), Box<dyn Error>> {
+    fn publish_body(&self, rec: &mut Recording) -> Result<(), Box<dyn Error>> {
         let o = self.sim.observe();
         let ns = &self.namespace;
         let state = convert::body_state(&o, WORLD_FRAME);
         let header = convert::header(o.time_s, WORLD_FRAME);
         let markers = body_markers(&self.sim, &self.namespace, &header);
-        record(rec, &record::topic(ns, "body_state"), o.time_s, &state)?;
-        record(rec, &record::topic(ns, "markers"), o.time_s, &markers)?;
+        rec.write(&record::topic(ns, "body_state"), o.time_s, &state);
+        rec.write(&record::topic(ns, "markers"), o.time_s, &markers);
         self.body_state
             .publish(state)
             .map_err(|e| format!("{}/body_state: {e:?}", self.namespace))?;
@@ -285,19 +349,18 @@ fn take<M: RosMessage + 'static, F>(
     sub: &Subscription<M>,
     leaf: &'static str,
     time_s: f64,
-    rec: &mut Option<Recorder>,
+    rec: &mut Recording,
     recording: &mut Option<RobotRecording>,
     out: &mut Vec<(&'static str, bool, Result<crate::scene::Command, String>)>,
     to_command: F,
-) -> Result<(), Box<dyn Error>>
-where
+) where
     F: Fn(&M) -> Result<crate::scene::Command, String>,
 {
     loop {
         match sub.take() {
             Ok(Some((msg, _info))) => {
-                if let (Some(rec), Some(r)) = (rec.as_mut(), recording.as_mut()) {
-                    r.command_input(rec, time_s, leaf, &msg)?;
+                if let Some(r) = recording.as_mut() {
+                    rec.with(time_s, |rec| r.command_input(rec, time_s, leaf, &msg));
                 }
                 out.push((leaf, true, to_command(&msg)));
             }
@@ -305,13 +368,33 @@ where
             Err(e) => out.push((leaf, false, Err(format!("malformed sample: {e:?}")))),
         }
     }
-    Ok(())
 }
 
-/// Run the node until the duration is reached or SIGINT/SIGTERM arrives.
+/// `<ns1>+<ns2>…` of a node's robots, as a file name stem (`/a/b` → `a_b`).
+fn recording_stem(robots: &[(Scene, String)]) -> String {
+    let names: Vec<String> = robots
+        .iter()
+        .map(|(_, ns)| ns.trim_matches('/').replace('/', "_"))
+        .collect();
+    names.join("+")
+}
+
+/// Run the node until the duration is reached or SIGINT, SIGTERM or SIGHUP arrives (a
+/// signal is the normal end: the recording is finished and the node returns `Ok`).
 pub fn run(config: &NodeConfig) -> Result<(), Box<dyn Error>> {
     // The recording file is created first: an unwritable path fails before anything runs.
-    let mut rec = config.record.as_deref().map(Recorder::create).transpose()?;
+    let mut rec = match &config.record {
+        RecordTo::Off => None,
+        RecordTo::File(path) => Some(Recorder::create(path)?),
+        RecordTo::Folder(dir) => Some(Recorder::create_in(
+            dir,
+            &recording_stem(&config.robots),
+            chrono::Utc::now(),
+        )?),
+    };
+    if let Some(rec) = &rec {
+        eprintln!("recording to {}", rec.path().display());
+    }
     let stop = Arc::new(AtomicBool::new(false));
     {
         let stop = stop.clone();
@@ -346,7 +429,10 @@ pub fn run(config: &NodeConfig) -> Result<(), Box<dyn Error>> {
             )?;
             r.recording = Some(RobotRecording::new(rec, ns, &rates)?);
         }
+        // Everything so far on disk: a full disk fails here, before the simulation.
+        rec.flush()?;
     }
+    let mut rec = rec.map_or(Recording::Off, Recording::On);
     let stream = QosProfile::publisher_default()
         .reliability_reliable(WhenFull::DEFAULT)
         .durability(Durability::Volatile)
@@ -382,7 +468,7 @@ pub fn run(config: &NodeConfig) -> Result<(), Box<dyn Error>> {
     let mut last_line = Instant::now();
     loop {
         if clock_due.due(t) {
-            record(&mut rec, "/clock", t, &convert::clock(t))?;
+            rec.write("/clock", t, &convert::clock(t));
             clock
                 .publish(convert::clock(t))
                 .map_err(|e| format!("/clock: {e:?}"))?;
@@ -396,7 +482,7 @@ pub fn run(config: &NodeConfig) -> Result<(), Box<dyn Error>> {
                 .map(|r| convert::base_transform(&r.sim.observe(), WORLD_FRAME, &r.namespace))
                 .collect();
             let message = TFMessage { transforms };
-            record(&mut rec, "/tf", t, &message)?;
+            rec.write("/tf", t, &message);
             tf.publish(message).map_err(|e| format!("/tf: {e:?}"))?;
         }
         if body.due(t) {
@@ -406,11 +492,14 @@ pub fn run(config: &NodeConfig) -> Result<(), Box<dyn Error>> {
         }
         let wall = started.elapsed().as_secs_f64();
         if diag.due(t) {
+            let mut status: Vec<DiagnosticStatus> =
+                robots.iter_mut().map(|r| r.status(wall)).collect();
+            status.extend(rec.status());
             let message = DiagnosticArray {
                 header: convert::header(t, ""),
-                status: robots.iter_mut().map(|r| r.status(wall)).collect(),
+                status,
             };
-            record(&mut rec, "/diagnostics", t, &message)?;
+            rec.write("/diagnostics", t, &message);
             diagnostics
                 .publish(message)
                 .map_err(|e| format!("/diagnostics: {e:?}"))?;
@@ -426,7 +515,7 @@ pub fn run(config: &NodeConfig) -> Result<(), Box<dyn Error>> {
             break;
         }
         for r in &mut robots {
-            r.take_commands(&mut rec)?;
+            r.take_commands(&mut rec);
         }
         t += dt;
         for r in &mut robots {
@@ -452,14 +541,21 @@ pub fn run(config: &NodeConfig) -> Result<(), Box<dyn Error>> {
             r.namespace, r.commands.accepted, r.commands.rejected
         );
     }
-    if let Some(rec) = rec {
-        let summary = rec.finish()?;
-        eprintln!(
-            "recorded {} messages to {} ({:.1} kB)",
-            summary.messages.values().sum::<u64>(),
-            summary.path.display(),
-            summary.bytes as f64 / 1e3
-        );
+    match rec {
+        Recording::Off => Ok(()),
+        Recording::On(rec) => {
+            let summary = rec.finish()?;
+            eprintln!(
+                "recorded {} messages to {} ({:.1} kB)",
+                summary.messages.values().sum::<u64>(),
+                summary.path.display(),
+                summary.bytes as f64 / 1e3
+            );
+            Ok(())
+        }
+        Recording::Failed { error, at_s } => Err(format!(
+            "{error} at t = {at_s:.3} s sim; the simulation ran on without recording"
+        )
+        .into()),
     }
-    Ok(())
 }
