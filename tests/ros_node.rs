@@ -1,9 +1,12 @@
 //! `gelsim node` against an independent DDS peer (PyPI `cyclonedds`, tests/ros_peer/):
 //! two walkers in two namespaces driven by field commands from the peer, bad commands
 //! rejected and counted, every output topic received.
+#[path = "common/process.rs"]
+mod process;
 #[path = "common/python_env.rs"]
 mod python_env;
 
+use process::finish;
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
@@ -53,20 +56,6 @@ fn peer(python: &Path, domain: u32, ns: &str, args: &[&str], out: &Path) -> Chil
         .arg(out)
         .spawn()
         .unwrap()
-}
-
-fn finish(mut child: Child, what: &str, limit: Duration) -> std::process::ExitStatus {
-    let started = Instant::now();
-    loop {
-        if let Some(status) = child.try_wait().unwrap() {
-            return status;
-        }
-        if started.elapsed() > limit {
-            let _ = child.kill();
-            panic!("{what} did not finish within {limit:?}");
-        }
-        std::thread::sleep(Duration::from_millis(50));
-    }
 }
 
 fn read(path: &Path) -> Value {
@@ -334,7 +323,7 @@ fn a_late_subscriber_gets_the_current_state() {
             "--domain-id",
             &d.to_string(),
         ])
-        .args(["--duration", "4.5", "--body-hz", "0.2"])
+        .args(["--duration", "4.5", "--body-hz", "0.2", "--no-record"])
         .stderr(Stdio::null())
         .spawn()
         .unwrap();
