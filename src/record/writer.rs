@@ -88,13 +88,17 @@ fn cause(e: &mcap::McapError) -> String {
 /// [`BufWriter`], so neither the buffer's nor mcap's clean-up on drop can append to a file
 /// whose last record is torn.
 #[derive(Debug)]
-struct StopAtFailure {
-    file: File,
+struct StopAtFailure<W> {
+    file: W,
     failed: Option<(io::ErrorKind, String)>,
 }
 
-impl StopAtFailure {
-    fn guard<T>(&mut self, op: impl FnOnce(&mut File) -> io::Result<T>) -> io::Result<T> {
+impl<W> StopAtFailure<W> {
+    fn new(file: W) -> Self {
+        StopAtFailure { file, failed: None }
+    }
+
+    fn guard<T>(&mut self, op: impl FnOnce(&mut W) -> io::Result<T>) -> io::Result<T> {
         if let Some((kind, text)) = &self.failed {
             return Err(io::Error::new(
                 *kind,
@@ -109,7 +113,7 @@ impl StopAtFailure {
     }
 }
 
-impl Write for StopAtFailure {
+impl<W: Write> Write for StopAtFailure<W> {
     fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
         self.guard(|f| f.write(buf))
     }
@@ -119,7 +123,7 @@ impl Write for StopAtFailure {
     }
 }
 
-impl Seek for StopAtFailure {
+impl<W: Seek> Seek for StopAtFailure<W> {
     fn seek(&mut self, pos: SeekFrom) -> io::Result<u64> {
         self.guard(|f| f.seek(pos))
     }
@@ -193,7 +197,7 @@ pub struct RecordSummary {
 /// An MCAP file being written in the ROS 2 layout.
 pub struct Recorder {
     path: PathBuf,
-    writer: Writer<BufWriter<StopAtFailure>>,
+    writer: Writer<BufWriter<StopAtFailure<File>>>,
     topics: HashMap<String, Topic>,
     schemas: HashMap<String, u16>,
     buf: Vec<u8>,
@@ -228,12 +232,11 @@ impl Recorder {
             path: path.to_path_buf(),
             source,
         })?;
-        let file = StopAtFailure { file, failed: None };
         let writer = WriteOptions::new()
             .profile("ros2")
             .library(format!("gelsim {}", env!("CARGO_PKG_VERSION")))
             .compression(Some(mcap::Compression::Zstd))
-            .create(BufWriter::new(file))
+            .create(BufWriter::new(StopAtFailure::new(file)))
             .map_err(|source| RecordError::Write {
                 path: path.to_path_buf(),
                 source,
@@ -498,5 +501,103 @@ impl Recorder {
         file.sync_all().map_err(io)?;
         let bytes = file.metadata().map_err(io)?.len();
         Ok(RecordSummary { bytes, ..summary })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::cell::RefCell;
+    use std::io::Cursor;
+    use std::rc::Rc;
+
+    /// An in-memory file whose writes fail while `full` is set (a full disk that may
+    /// free up again), shared so that its bytes can be read after the writer is gone.
+    #[derive(Clone, Default)]
+    struct Disk {
+        bytes: Rc<RefCell<Cursor<Vec<u8>>>>,
+        full: Rc<RefCell<bool>>,
+    }
+
+    impl Write for Disk {
+        fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+            if *self.full.borrow() {
+                return Err(io::Error::from_raw_os_error(28)); // ENOSPC
+            }
+            self.bytes.borrow_mut().write(buf)
+        }
+
+        fn flush(&mut self) -> io::Result<()> {
+            Ok(())
+        }
+    }
+
+    impl Seek for Disk {
+        fn seek(&mut self, pos: SeekFrom) -> io::Result<u64> {
+            self.bytes.borrow_mut().seek(pos)
+        }
+    }
+
+    /// The disk fills mid-chunk and frees up at once: mcap's writer, finished or dropped
+    /// after the error, would rewrite the chunk header and append its summary; the guard
+    /// lets nothing after the failed write reach the disk.
+    #[test]
+    fn nothing_reaches_the_file_after_a_failed_write() {
+        let disk = Disk::default();
+        // Uncompressed, through a small buffer: message bytes reach the disk as written.
+        let mut writer = WriteOptions::new()
+            .compression(None)
+            .create(BufWriter::with_capacity(
+                64,
+                StopAtFailure::new(disk.clone()),
+            ))
+            .unwrap();
+        let schema = writer.add_schema("t", "ros2msg", b"float64 x").unwrap();
+        let channel = writer
+            .add_channel(schema, "/t", "cdr", &BTreeMap::new())
+            .unwrap();
+        let message = |i: u64| MessageHeader {
+            channel_id: channel,
+            sequence: i as u32,
+            log_time: i,
+            publish_time: i,
+        };
+        for i in 0..10 {
+            writer
+                .write_to_known_channel(&message(i), &[0; 100])
+                .unwrap();
+        }
+        writer.flush().unwrap();
+        let flushed = disk.bytes.borrow().get_ref().len();
+        *disk.full.borrow_mut() = true;
+        let failed = (10..1000)
+            .map(|i| writer.write_to_known_channel(&message(i), &[0; 100]))
+            .find_map(Result::err);
+        let at_failure = disk.bytes.borrow().get_ref().clone();
+        assert!(failed.is_some() && at_failure.len() >= flushed);
+        *disk.full.borrow_mut() = false;
+        let err = writer.finish().unwrap_err();
+        drop(writer);
+        assert!(*disk.bytes.borrow().get_ref() == at_failure, "{err}");
+    }
+
+    /// The default recording's name: `<stem>-<UTC start>.mcap`, then `-2`, `-3`, … for
+    /// a second run started in the same second; the first file is left alone.
+    #[test]
+    fn default_names_never_overwrite() {
+        let dir = std::env::temp_dir().join(format!("gelsim-create-in-{}", std::process::id()));
+        let start = chrono::DateTime::from_timestamp(1_800_000_000, 0).unwrap();
+        let first = Recorder::create_in(&dir, "w1", start).unwrap();
+        let first_path = first.path().to_path_buf();
+        first.finish().unwrap();
+        let size = std::fs::metadata(&first_path).unwrap().len();
+        let second = Recorder::create_in(&dir, "w1", start).unwrap();
+        let third = Recorder::create_in(&dir, "w1", start).unwrap();
+        assert_eq!(first_path, dir.join("w1-20270115T080000Z.mcap"));
+        assert_eq!(second.path(), dir.join("w1-20270115T080000Z-2.mcap"));
+        assert_eq!(third.path(), dir.join("w1-20270115T080000Z-3.mcap"));
+        assert_eq!(std::fs::metadata(&first_path).unwrap().len(), size);
+        drop((second, third));
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 }

@@ -559,3 +559,39 @@ pub fn run(config: &NodeConfig) -> Result<(), Box<dyn Error>> {
         .into()),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A failed write ends the recording; /diagnostics then carries an ERROR naming the
+    /// file, the cause and the sim time, where it had an OK with the file before.
+    #[test]
+    fn a_failed_write_turns_the_recording_status_to_error() {
+        let path =
+            std::env::temp_dir().join(format!("gelsim-node-status-{}.mcap", std::process::id()));
+        let mut rec = Recording::On(Recorder::create(&path).unwrap());
+        let ok = rec.status().unwrap();
+        assert_eq!(ok.level, DiagnosticStatus::OK);
+        assert_eq!(ok.values[0].value, path.display().to_string());
+        let enospc = || RecordError::Write {
+            path: path.clone(),
+            source: std::io::Error::from_raw_os_error(28).into(),
+        };
+        rec.with(12.5, |_| Err(enospc()));
+        let error = rec.status().unwrap();
+        assert_eq!(error.level, DiagnosticStatus::ERROR);
+        assert_eq!(
+            error.message,
+            format!(
+                "recording stopped: recording to {} failed: No space left on device (os error 28)",
+                path.display()
+            )
+        );
+        assert_eq!(error.values[0].value, "12.500000");
+        // Nothing is written any more (the closure would panic).
+        rec.with(13.0, |_| panic!("wrote after the failure"));
+        assert!(Recording::Off.status().is_none());
+        std::fs::remove_file(&path).unwrap();
+    }
+}
