@@ -10,7 +10,7 @@ use process::finish;
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 const CYCLONEDDS: &str = "cyclonedds==11.0.1";
 /// Sim time the node runs, s, and its pacing (real-time factor).

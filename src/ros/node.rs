@@ -103,7 +103,7 @@ pub enum RecordTo {
 /// once, on /diagnostics from then on, and in the exit status.
 enum Recording {
     Off,
-    On(Recorder),
+    On(Box<Recorder>),
     Failed { error: RecordError, at_s: f64 },
 }
 
@@ -432,7 +432,7 @@ pub fn run(config: &NodeConfig) -> Result<(), Box<dyn Error>> {
         // Everything so far on disk: a full disk fails here, before the simulation.
         rec.flush()?;
     }
-    let mut rec = rec.map_or(Recording::Off, Recording::On);
+    let mut rec = rec.map_or(Recording::Off, |r| Recording::On(Box::new(r)));
     let stream = QosProfile::publisher_default()
         .reliability_reliable(WhenFull::DEFAULT)
         .durability(Durability::Volatile)
@@ -570,7 +570,7 @@ mod tests {
     fn a_failed_write_turns_the_recording_status_to_error() {
         let path =
             std::env::temp_dir().join(format!("gelsim-node-status-{}.mcap", std::process::id()));
-        let mut rec = Recording::On(Recorder::create(&path).unwrap());
+        let mut rec = Recording::On(Box::new(Recorder::create(&path).unwrap()));
         let ok = rec.status().unwrap();
         assert_eq!(ok.level, DiagnosticStatus::OK);
         assert_eq!(ok.values[0].value, path.display().to_string());
