@@ -224,3 +224,48 @@ fn the_shipped_sample_recordings_replay_into_rrds_that_rerun_verifies() {
         );
     }
 }
+
+/// Entity paths in `rerun rrd print` output (lines ` … - /path - …`).
+fn entities(printed: &str) -> std::collections::BTreeSet<String> {
+    printed
+        .lines()
+        .filter_map(|l| l.split(" - ").nth(1))
+        .filter(|p| p.starts_with("/world") || p.starts_with("/plots"))
+        .map(str::to_string)
+        .collect()
+}
+
+#[test]
+fn run_rerun_streams_live_what_replay_shows_of_the_same_run() {
+    let dir = scratch("live");
+    let mcap = dir.join("walker.mcap");
+    let live = dir.join("live.rrd");
+    let out = gelsim()
+        .args(["run", WALKER, "--duration", "1", "--record"])
+        .arg(&mcap)
+        .arg("--rerun-save")
+        .arg(&live)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", text(&out));
+    let replayed = dir.join("replayed.rrd");
+    let out = gelsim()
+        .arg("replay")
+        .arg(&mcap)
+        .arg("--rrd")
+        .arg(&replayed)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", text(&out));
+    let print = |rrd: &Path| {
+        let mut c = rerun(&dir);
+        c.args(["rrd", "print"]).arg(rrd);
+        ok(c)
+    };
+    let (live_entities, replayed_entities) = (entities(&print(&live)), entities(&print(&replayed)));
+    assert!(
+        live_entities.contains(&format!("/world/{NS}/body")),
+        "{live_entities:?}"
+    );
+    assert_eq!(live_entities, replayed_entities);
+}

@@ -45,9 +45,20 @@ enum Command {
         #[arg(long)]
         record: Option<PathBuf>,
         /// Recording rate of pose, leg_span, /tf, /clock and applied_field, Hz of sim
-        /// time (body_state and markers at a fifth of it, at most 10 Hz).
+        /// time (body_state and markers at a fifth of it, at most 10 Hz); also the rate
+        /// of a live Rerun view.
         #[arg(long, default_value_t = 50.0)]
         record_hz: f64,
+        /// Stream the run live to a new Rerun viewer (`rerun` on PATH), as `gelsim replay`
+        /// shows a recording.
+        #[arg(long, group = "live")]
+        rerun: bool,
+        /// Stream the run live to a running Rerun viewer: host:port or a rerun+http URL.
+        #[arg(long, group = "live")]
+        rerun_connect: Option<String>,
+        /// Save the live Rerun stream to this .rrd file.
+        #[arg(long, group = "live")]
+        rerun_save: Option<PathBuf>,
     },
     /// Run scenes as a ROS 2 node: publish pose, leg span, body state, markers, /tf,
     /// /clock and /diagnostics; take light and field commands.
@@ -133,12 +144,18 @@ pub fn main() -> ExitCode {
             trace_interval,
             record,
             record_hz,
+            rerun,
+            rerun_connect,
+            rerun_save,
         } => run::run(
             &scene,
             duration,
             out.as_deref(),
             trace.as_deref().map(|p| (p, trace_interval)),
-            record.as_deref().map(|p| (p, record_hz)),
+            record.as_deref(),
+            record_hz,
+            (rerun || rerun_connect.is_some() || rerun_save.is_some())
+                .then(|| view::Sink::from_choice(rerun_save, rerun_connect)),
         ),
         Command::Check { scene } => run::check(&scene),
         Command::Replay {

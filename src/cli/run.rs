@@ -2,11 +2,12 @@
 
 use super::progress::Progress;
 use super::trace::Trace;
-use crate::record::{self, Rates, RecordSummary};
+use crate::record::{self, Rates, RecordSummary, RobotRecording};
 use crate::scene::Scene;
 use crate::sim::observation::Observation;
 use crate::sim::submodels::SubModels;
 use crate::sim::{Simulation, SolverHealth};
+use crate::view::{self, RobotSpec, Viewer};
 use serde::Serialize;
 use std::error::Error;
 use std::path::Path;
@@ -73,13 +74,16 @@ fn run_namespace(path: &Path) -> String {
 }
 
 /// Run headless and print the summary; `trace` = (CSV path, interval in s), `record` =
-/// (MCAP path, state-topic rate in Hz of sim time).
+/// MCAP path, `record_hz` = state-topic rate of the recording and the live view (Hz of
+/// sim time), `live` = where a live Rerun view goes.
 pub fn run(
     path: &Path,
     duration: Option<f64>,
     out: Option<&Path>,
     trace: Option<(&Path, f64)>,
-    record: Option<(&Path, f64)>,
+    record: Option<&Path>,
+    record_hz: f64,
+    live: Option<view::Sink>,
 ) -> Result<(), Box<dyn Error>> {
     let (scene, mut sim) = load(path)?;
     let duration_s = duration.unwrap_or(scene.duration_s);
@@ -88,21 +92,33 @@ pub fn run(
             format!("--duration = {duration_s}: must be a positive number of seconds").into(),
         );
     }
-    if let Some((_, hz)) = record
-        && !(hz.is_finite() && hz > 0.0 && hz <= 10_000.0)
-    {
-        return Err(format!("--record-hz = {hz}: must be in (0, 10000] Hz").into());
+    if !(record_hz.is_finite() && record_hz > 0.0 && record_hz <= 10_000.0) {
+        return Err(format!("--record-hz = {record_hz}: must be in (0, 10000] Hz").into());
     }
+    let ns = run_namespace(path);
+    let rates = Rates::from_state_hz(record_hz);
     // The recording file is created before anything runs: an unwritable path fails now.
-    let mut recording = match record {
-        Some((file, hz)) => Some(record::start_run(
-            file,
-            &scene,
-            path,
-            &sim,
-            &run_namespace(path),
-            &Rates::from_state_hz(hz),
-        )?),
+    let (recorder, robot) = match record {
+        Some(file) => {
+            let (rec, robot) = record::start_run(file, &scene, path, &sim, &ns, &rates)?;
+            (Some(rec), Some(robot))
+        }
+        None => (None, None),
+    };
+    // A live Rerun view gets the recording's messages, on the same schedule.
+    let viewer = live
+        .map(|sink| {
+            let spec = RobotSpec {
+                namespace: ns.clone(),
+                scene: Some(scene.clone()),
+            };
+            Viewer::new(sink.open()?, vec![spec])
+        })
+        .transpose()?;
+    let mut sinks = (recorder, viewer);
+    let mut recording = match robot {
+        Some(robot) => Some(robot),
+        None if sinks.1.is_some() => Some(RobotRecording::new(&mut sinks, &ns, &rates)?),
         None => None,
     };
     // While recording, SIGINT, SIGTERM or SIGHUP end the run early: the file is finished
@@ -131,7 +147,7 @@ pub fn run(
             trace_error.get_or_insert(e);
         }
         match &mut recording {
-            Some((rec, robot)) => robot.observe(rec, sim, started.elapsed().as_secs_f64()),
+            Some(robot) => robot.observe(&mut sinks, sim, started.elapsed().as_secs_f64()),
             None => Ok(()),
         }
     };
@@ -164,7 +180,11 @@ pub fn run(
         t.finish()?;
     }
     // A diverged run is still recorded up to the divergence.
-    let recording = recording.map(|(rec, _)| rec.finish()).transpose()?;
+    let (recorder, viewer) = sinks;
+    let recording = recorder.map(|rec| rec.finish()).transpose()?;
+    if let Some(viewer) = viewer {
+        viewer.finish()?;
+    }
     if let Some(e) = diverged {
         return Err(e.into());
     }

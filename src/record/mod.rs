@@ -28,6 +28,7 @@
 
 pub mod read;
 pub mod resim;
+pub mod sink;
 pub mod writer;
 
 use crate::ros::convert;
@@ -42,6 +43,7 @@ use crate::sim::Simulation;
 use crate::sim::schedule::Every;
 use std::collections::BTreeMap;
 use std::path::Path;
+pub use sink::MessageSink;
 pub use writer::{FLUSH_EVERY, Qos, RecordError, RecordSummary, Recorder};
 
 /// Recording rates in sim time, Hz.
@@ -89,7 +91,7 @@ pub fn topic(ns: &str, leaf: &str) -> String {
 
 /// Declare every topic of a robot in `ns` (so a reader sees them all, even those that
 /// never got a message, such as commands in a scripted run).
-pub fn declare_robot_topics(rec: &mut Recorder, ns: &str) -> Result<(), RecordError> {
+pub fn declare_robot_topics(rec: &mut impl MessageSink, ns: &str) -> Result<(), RecordError> {
     use crate::ros::messages::{
         BodyState, Clock, FieldCommand, LegSpan, LightCommand, MagneticField, MarkerArray,
         PoseStamped,
@@ -183,7 +185,7 @@ struct RobotTopics {
 
 impl RobotRecording {
     /// Declare the robot's topics in `rec` and start the schedules at t = 0.
-    pub fn new(rec: &mut Recorder, ns: &str, rates: &Rates) -> Result<Self, RecordError> {
+    pub fn new(rec: &mut impl MessageSink, ns: &str, rates: &Rates) -> Result<Self, RecordError> {
         declare_robot_topics(rec, ns)?;
         Ok(RobotRecording {
             ns: ns.to_string(),
@@ -208,7 +210,7 @@ impl RobotRecording {
     /// before the first). `wall_s` is the wall time since the run started (diagnostics).
     pub fn observe(
         &mut self,
-        rec: &mut Recorder,
+        rec: &mut impl MessageSink,
         sim: &Simulation,
         wall_s: f64,
     ) -> Result<(), RecordError> {
@@ -286,7 +288,7 @@ impl RobotRecording {
     /// `<ns>/command_outcomes`.
     pub fn command<M: RosMessage>(
         &mut self,
-        rec: &mut Recorder,
+        rec: &mut impl MessageSink,
         time_s: f64,
         leaf: &str,
         msg: &M,
@@ -299,7 +301,7 @@ impl RobotRecording {
     /// Record a received command `msg` on its input topic `<ns>/<leaf>`.
     pub fn command_input<M: RosMessage>(
         &mut self,
-        rec: &mut Recorder,
+        rec: &mut impl MessageSink,
         time_s: f64,
         leaf: &str,
         msg: &M,
@@ -314,7 +316,7 @@ impl RobotRecording {
     /// `input_index` = the input's index on its topic (or `none`).
     pub fn command_outcome(
         &mut self,
-        rec: &mut Recorder,
+        rec: &mut impl MessageSink,
         time_s: f64,
         leaf: &str,
         had_input: bool,

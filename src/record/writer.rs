@@ -60,6 +60,14 @@ pub enum RecordError {
         /// The CDR error.
         source: cdr::CdrError,
     },
+    /// Another sink than a file failed (e.g. the live viewer went away).
+    #[error("{sink}: {problem}")]
+    Sink {
+        /// Which sink, e.g. `live Rerun view`.
+        sink: String,
+        /// What failed.
+        problem: String,
+    },
     /// One topic used with two types.
     #[error("recording to {path}: topic {topic} has type {existing}, not {requested}")]
     TopicType {

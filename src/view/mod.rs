@@ -27,7 +27,9 @@ mod lights;
 mod robot;
 
 use crate::record::read::Recording;
-use crate::record::topic;
+use crate::record::{MessageSink, Qos, RecordError, topic};
+use crate::ros::cdr::to_cdr;
+use crate::ros::messages::RosMessage;
 use crate::scene::Scene;
 use rerun::blueprint::{Blueprint, ContainerLike, Horizontal, Spatial3DView, TimeSeriesView, Vertical};
 use rerun::{RecordingStream, RecordingStreamBuilder, Scalars, SeriesLines, ViewCoordinates};
@@ -196,6 +198,29 @@ impl Viewer {
         self.stream.flush_blocking()?;
         self.summary.entities = std::mem::take(&mut self.entities).into_iter().collect();
         Ok(self.summary)
+    }
+}
+
+/// A live view: the messages a run writes (the same schedule as its recording) go
+/// straight to the Rerun stream.
+impl MessageSink for Viewer {
+    fn add_topic<M: RosMessage>(&mut self, _topic: &str, _qos: Qos) -> Result<(), RecordError> {
+        Ok(())
+    }
+
+    fn write<M: RosMessage>(
+        &mut self,
+        topic: &str,
+        time_s: f64,
+        msg: &M,
+    ) -> Result<(), RecordError> {
+        let sink_error = |problem: String| RecordError::Sink {
+            sink: "live Rerun view".into(),
+            problem,
+        };
+        let data = to_cdr(msg).map_err(|e| sink_error(e.to_string()))?;
+        self.message(topic, time_s, &data)
+            .map_err(|e| sink_error(e.to_string()))
     }
 }
 
