@@ -14,8 +14,10 @@ pub struct LayerGrid {
     centres_m: Vec<f64>,
 }
 
-/// Bisection steps for the growth ratio: halving (1, h/first] 200 times reaches f64
-/// resolution for any ratio.
+/// Bisection steps for the growth ratio, bisected in ln q ∈ (0, ln(h/first)]: that
+/// interval is shorter than 710 (the log of the largest f64), and 200 halvings of it reach
+/// f64 resolution for any ratio. (Bisecting q itself leaves an error of (h/first)·2⁻²⁰⁰,
+/// which for a first layer of 1e-100 m overflows the layer sum.)
 const GROWTH_BISECTIONS: usize = 200;
 
 impl LayerGrid {
@@ -58,16 +60,16 @@ impl LayerGrid {
         // first · Σ_{k<n} q^k grows with q, is below h at q = 1 and reaches h by
         // q = h/first (n ≥ 2 here, since n·first < h), so bisection finds the ratio.
         let total = |q: f64| first_layer_m * (0..layers).map(|k| q.powi(k as i32)).sum::<f64>();
-        let (mut lo, mut hi) = (1.0, thickness_m / first_layer_m);
+        let (mut lo, mut hi) = (0.0, thickness_m.ln() - first_layer_m.ln());
         for _ in 0..GROWTH_BISECTIONS {
             let mid = 0.5 * (lo + hi);
-            if total(mid) < thickness_m {
+            if total(mid.exp()) < thickness_m {
                 lo = mid;
             } else {
                 hi = mid;
             }
         }
-        let q = 0.5 * (lo + hi);
+        let q = (0.5 * (lo + hi)).exp();
         let mut faces = Vec::with_capacity(layers + 1);
         faces.push(0.0);
         let mut depth = 0.0;
@@ -136,6 +138,21 @@ mod tests {
         }
         for (i, c) in grid.centres_m().iter().enumerate() {
             assert!(grid.faces_m()[i] < *c && *c < grid.faces_m()[i + 1]);
+        }
+    }
+
+    #[test]
+    fn a_vanishing_first_layer_still_gives_a_finite_grid() {
+        // Smallest positive first layers the scene allows: growth ratios up to 5e296.
+        for (layers, first) in [(40, 1e-100), (1000, 1e-300), (2, 1e-300)] {
+            let grid = LayerGrid::graded(0.5e-3, layers, first);
+            let dz = grid.thicknesses_m();
+            assert!(dz.iter().all(|d| d.is_finite() && *d >= 0.0), "{dz:?}");
+            assert_eq!(grid.thickness_m(), 0.5e-3);
+            // The bisection residual in ln q is f64 rounding: the sum matches h and the
+            // first layer is the requested one (to the relative rounding of q^(n−1)).
+            assert!((dz.iter().sum::<f64>() / 0.5e-3 - 1.0).abs() < 1e-9);
+            assert!((dz[0] / first - 1.0).abs() < 1e-6, "{} vs {first}", dz[0]);
         }
     }
 
