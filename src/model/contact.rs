@@ -76,6 +76,8 @@ pub struct ContactTerm {
     pub grad_b: Vector6<f64>,
     /// Partner Hessian block.
     pub hess_b: Matrix6<f64>,
+    /// Coupling block, piece row and partner column (zero for an obstacle).
+    pub hess_ab: Matrix6<f64>,
 }
 
 /// World position of a point fixed in a piece frame, and its lever arm from the centre.
@@ -122,12 +124,9 @@ impl ContactPoint {
     }
 
     /// Energy and derivatives at the trial pose (`position_m`, `orientation`) for a step
-    /// of `dt_s` that started at (`start_position_m`, `start_orientation`).
-    ///
-    /// For a piece–piece contact the coupling blocks between the two pieces are dropped and
-    /// each diagonal block doubled: with H ⪰ 0 the exact block [[JaᵀHJa, −JaᵀHJb],
-    /// [−JbᵀHJa, JbᵀHJb]] ≼ 2·diag(JaᵀHJa, JbᵀHJb), so the Newton matrix keeps the body's
-    /// tree structure and stays an upper bound (a descent direction for the line search).
+    /// of `dt_s` that started at (`start_position_m`, `start_orientation`). For a
+    /// piece–piece contact the Hessian is [[JaᵀHJa, −JaᵀHJb], [−JbᵀHJa, JbᵀHJb]]: the
+    /// diagonal blocks and the coupling block [`ContactTerm::hess_ab`].
     #[allow(clippy::too_many_arguments)]
     pub fn evaluate(
         &self,
@@ -198,6 +197,7 @@ impl ContactPoint {
             hess_a: Matrix6::zeros(),
             grad_b: Vector6::zeros(),
             hess_b: Matrix6::zeros(),
+            hess_ab: Matrix6::zeros(),
         };
         // A term can have zero energy and gradient but a Hessian (no slip yet, no opening
         // yet): only a contact with no active term contributes nothing.
@@ -205,14 +205,14 @@ impl ContactPoint {
         if !derivatives || !active {
             return term;
         }
-        let share = if arm_b.is_some() { 2.0 } else { 1.0 };
         let ja = point_jacobian(&arm_a);
         term.grad_a = ja.transpose() * force_grad;
-        term.hess_a = share * ja.transpose() * hess * ja;
+        term.hess_a = ja.transpose() * hess * ja;
         if let Some((_, arm)) = arm_b {
             let jb = point_jacobian(&arm);
             term.grad_b = -(jb.transpose() * force_grad);
-            term.hess_b = share * jb.transpose() * hess * jb;
+            term.hess_b = jb.transpose() * hess * jb;
+            term.hess_ab = -(ja.transpose() * hess * jb);
         }
         term
     }

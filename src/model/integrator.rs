@@ -103,6 +103,9 @@ pub struct StepStats {
     pub converged: bool,
     /// Last scaled Newton update.
     pub update_norm: f64,
+    /// Largest gradient entry of Φ at the last assembled iterate, N or N·m (NaN when Φ or
+    /// its gradient was not finite).
+    pub residual: f64,
     /// Whether a Levenberg–Marquardt shift was needed (indefinite Hessian).
     pub regularised: bool,
 }
@@ -140,6 +143,65 @@ impl Mechanics {
     }
 }
 
+/// Mechanical energy of a state under loads held constant, J.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Energy {
+    /// Kinetic: ½ Σ (vᵀ M v + ωᵀ I ω), with the fluid's added mass and inertia.
+    pub kinetic_j: f64,
+    /// Elastic: Σ over joints of ½ (θ − θ_r)ᵀ K_θ (θ − θ_r) + ½ (d − d_r)ᵀ K_d (d − d_r).
+    pub elastic_j: f64,
+    /// Potential of the uniform field and the net weight, −Σ (B·m + (m − ρ_f V) g·x),
+    /// measured from x = 0 and m ⊥ B (eq. 4.4: U_mag = −m·B).
+    pub potential_j: f64,
+}
+
+impl Energy {
+    /// Kinetic + elastic + potential, J. Without contact, a run whose loads do not change
+    /// conserves it up to the dissipation (dampers, drag, backward Euler's own).
+    pub fn total_j(&self) -> f64 {
+        self.kinetic_j + self.elastic_j + self.potential_j
+    }
+}
+
+/// The mechanical energy of `state` (contact and bubble terms left out).
+pub fn energy(body: &Body, mech: &Mechanics, state: &BodyState, loads: &Loads) -> Energy {
+    let config = &state.config;
+    let mut e = Energy {
+        kinetic_j: 0.0,
+        elastic_j: 0.0,
+        potential_j: 0.0,
+    };
+    for (i, seg) in body.segments.iter().enumerate() {
+        let rotation = config.orientation[i].to_rotation_matrix().into_inner();
+        let fluid = loads.fluid.map(|f| &f.pieces[i]);
+        let in_world =
+            |d: &Vector3<f64>| rotation * Matrix3::from_diagonal(d) * rotation.transpose();
+        let (v, w) = (
+            state.velocity_m_per_s[i],
+            state.angular_velocity_rad_per_s[i],
+        );
+        let mut mass = Matrix3::identity() * seg.mass_kg;
+        let mut inertia = in_world(&mech.inertia_body[i]);
+        if let Some(f) = fluid {
+            mass += in_world(&f.added_mass_kg);
+            inertia += in_world(&f.added_inertia_kg_m2);
+        }
+        e.kinetic_j += 0.5 * (v.dot(&(mass * v)) + w.dot(&(inertia * w)));
+        let displaced = fluid.map_or(0.0, |f| f.displaced_mass_kg);
+        e.potential_j -= loads
+            .field_t
+            .dot(&(config.orientation[i] * seg.moment_body_am2))
+            + (seg.mass_kg - displaced) * loads.gravity_m_per_s2.dot(&config.position_m[i]);
+    }
+    for (joint, params) in body.joints.iter().zip(&mech.joints) {
+        let spring =
+            JointSpring::with_damping(params, 0.0, 1.0, Vector3::zeros(), Vector3::zeros());
+        let (p, c) = joint_frames(joint, params, config);
+        e.elastic_j += evaluate_joint(&spring, &p, &c, false).energy_j;
+    }
+    e
+}
+
 /// Step-start data: predicted pose, frozen world inertia, damped joint springs.
 struct StepFrame {
     start: Configuration,
@@ -159,10 +221,26 @@ struct FluidFrame {
     mass_world: Vec<Matrix3<f64>>,
 }
 
+/// Hessian blocks of one piece–piece contact, kept apart from the tree.
+#[derive(Debug, Clone, Copy)]
+struct PairCoupling {
+    a: usize,
+    b: usize,
+    h_aa: Matrix6<f64>,
+    h_bb: Matrix6<f64>,
+    h_ab: Matrix6<f64>,
+}
+
 /// Reusable Newton workspace for one body.
 #[derive(Debug, Clone)]
 pub struct Stepper {
+    /// Newton matrix with each piece–piece contact's coupling replaced by doubled diagonal
+    /// blocks: with H ⪰ 0, [[A, B], [Bᵀ, C]] ≼ 2·diag(A, C), so it keeps the tree
+    /// structure and bounds the exact matrix from above (the preconditioner of
+    /// [`Stepper::newton_direction`]).
     tree: BlockTree,
+    /// The piece–piece contacts of the last assembly (the off-tree part of the matrix).
+    pairs: Vec<PairCoupling>,
     grad: Vec<Vector6<f64>>,
 }
 
@@ -172,6 +250,7 @@ impl Stepper {
         let n = body.segments.len();
         Stepper {
             tree: BlockTree::new(body.parents()),
+            pairs: Vec::new(),
             grad: vec![Vector6::zeros(); n],
         }
     }
@@ -196,14 +275,25 @@ impl Stepper {
             iterations: 0,
             converged: false,
             update_norm: f64::INFINITY,
+            residual: f64::INFINITY,
             regularised: false,
         };
         let mut trial = config.clone();
         for iteration in 1..=settings.max_iterations {
             stats.iterations = iteration;
             let merit = self.assemble(body, mech, &frame, &config, loads, dt_s, dynamics, true);
-            let mut direction: Vec<Vector6<f64>> = self.grad.iter().map(|g| -g).collect();
-            stats.regularised |= self.solve_regularised(&mut direction);
+            stats.residual = self.grad.iter().map(|g| g.amax()).fold(0.0, f64::max);
+            if !(merit.is_finite() && stats.residual.is_finite()) {
+                // Φ or its gradient overflowed: no Newton step is defined. Keep the last
+                // finite iterate and report the residual (the caller stops the run).
+                stats.residual = f64::NAN;
+                break;
+            }
+            let Some((direction, shifted)) = self.newton_direction() else {
+                stats.update_norm = f64::NAN;
+                break;
+            };
+            stats.regularised |= shifted;
             let slope: f64 = self
                 .grad
                 .iter()
@@ -342,6 +432,7 @@ impl Stepper {
     ) -> f64 {
         if derivatives {
             self.tree.clear();
+            self.pairs.clear();
             self.grad.iter_mut().for_each(|g| *g = Vector6::zeros());
         }
         let mut merit = 0.0;
@@ -455,11 +546,22 @@ impl Stepper {
                 );
                 merit += term.energy_j;
                 if derivatives {
-                    self.grad[point.piece] += term.grad_a;
-                    self.tree.diag[point.piece] += term.hess_a;
-                    if let Some(b) = point.partner_piece() {
-                        self.grad[b] += term.grad_b;
-                        self.tree.diag[b] += term.hess_b;
+                    let a = point.piece;
+                    self.grad[a] += term.grad_a;
+                    match point.partner_piece() {
+                        None => self.tree.diag[a] += term.hess_a,
+                        Some(b) => {
+                            self.grad[b] += term.grad_b;
+                            self.tree.diag[a] += 2.0 * term.hess_a;
+                            self.tree.diag[b] += 2.0 * term.hess_b;
+                            self.pairs.push(PairCoupling {
+                                a,
+                                b,
+                                h_aa: term.hess_a,
+                                h_bb: term.hess_b,
+                                h_ab: term.hess_ab,
+                            });
+                        }
                     }
                 }
             }
@@ -467,12 +569,77 @@ impl Stepper {
         merit
     }
 
+    /// The Newton direction p of H p = −∇Φ, and whether H needed a shift. Without
+    /// piece–piece contacts H is the tree matrix, solved directly. With them, conjugate
+    /// gradients on the exact H, preconditioned by the tree bound P ≽ H: P − H is a sum of
+    /// one rank-3 term per contact, so CG ends in at most 3·contacts + 1 iterations (in exact
+    /// arithmetic). The bound alone (the first CG iterate) would move two pieces held
+    /// together by a stiff contact by only m/(m + 2k) of their common Newton step, which
+    /// stalls Newton on a curled, self-touching sheet. If H is not positive along a CG
+    /// direction (an indefinite step) the last iterate is kept, a descent direction.
+    /// `None` when no shift makes P positive definite.
+    fn newton_direction(&mut self) -> Option<(Vec<Vector6<f64>>, bool)> {
+        let rhs: Vec<Vector6<f64>> = self.grad.iter().map(|g| -g).collect();
+        let mut z = rhs.clone();
+        let shifted = self.solve_regularised(&mut z)?;
+        if self.pairs.is_empty() {
+            return Some((z, shifted));
+        }
+        let dot = |u: &[Vector6<f64>], v: &[Vector6<f64>]| -> f64 {
+            u.iter().zip(v).map(|(a, b)| a.dot(b)).sum()
+        };
+        let bound_step = z.clone();
+        let mut x = vec![Vector6::zeros(); rhs.len()];
+        let mut accepted = 0;
+        let mut r = rhs;
+        let mut d = z.clone();
+        let mut rz = dot(&r, &z);
+        let rz0 = rz;
+        let mut hd = vec![Vector6::zeros(); x.len()];
+        for _ in 0..=3 * self.pairs.len() {
+            self.multiply_exact(&d, &mut hd);
+            let curvature = dot(&d, &hd);
+            if !(curvature > 0.0) {
+                break;
+            }
+            let step = rz / curvature;
+            accepted += 1;
+            x.iter_mut().zip(&d).for_each(|(x, d)| *x += step * d);
+            r.iter_mut().zip(&hd).for_each(|(r, hd)| *r -= step * hd);
+            z.copy_from_slice(&r);
+            // P was factorable above (with its shift), so it still is.
+            self.tree.solve(&mut z).ok()?;
+            let rz_next = dot(&r, &z);
+            // Residual 1e-12 of the first in the P⁻¹ norm (1e-6 in norm): far below the
+            // Newton tolerance on the update, so Newton keeps its quadratic rate.
+            if rz_next <= 1e-12 * rz0 {
+                break;
+            }
+            let beta = rz_next / rz;
+            d.iter_mut().zip(&z).for_each(|(d, z)| *d = z + beta * *d);
+            rz = rz_next;
+        }
+        // H not positive along the very first direction: take the bound's step.
+        Some((if accepted == 0 { bound_step } else { x }, shifted))
+    }
+
+    /// y = H x for the exact Newton matrix: the tree P less the pair contacts' doubling
+    /// plus their coupling blocks.
+    fn multiply_exact(&self, x: &[Vector6<f64>], y: &mut [Vector6<f64>]) {
+        self.tree.multiply(x, y);
+        for p in &self.pairs {
+            y[p.a] += p.h_ab * x[p.b] - p.h_aa * x[p.a];
+            y[p.b] += p.h_ab.transpose() * x[p.a] - p.h_bb * x[p.b];
+        }
+    }
+
     /// Solve H p = rhs in place, shifting the diagonal until H is positive definite.
-    /// Returns whether a shift was needed.
-    fn solve_regularised(&mut self, rhs: &mut [Vector6<f64>]) -> bool {
+    /// Returns whether a shift was needed, or `None` when no shift up to 1e12 times the
+    /// mean diagonal makes H positive definite (only a non-finite H does that).
+    fn solve_regularised(&mut self, rhs: &mut [Vector6<f64>]) -> Option<bool> {
         let original: Vec<Vector6<f64>> = rhs.to_vec();
         if self.tree.solve(rhs).is_ok() {
-            return false;
+            return Some(false);
         }
         // Shift scale per DOF kind: the mean diagonal of translations and of rotations.
         let n = self.tree.diag.len() as f64;
@@ -482,16 +649,19 @@ impl Stepper {
                 *s += block[(k, k)].abs() / n;
             }
         }
+        // The shifts accumulate: after k tries the diagonal has grown by ≈ 1.1·10^(k−9)
+        // times its mean, so a finite H is positive definite long before 1e12.
         let mut factor = 1e-8;
-        loop {
+        while factor <= 1e12 {
             let shift: [f64; 6] = std::array::from_fn(|k| factor * scale[k].max(f64::MIN_POSITIVE));
             self.tree.add_diagonal(&shift);
             rhs.copy_from_slice(&original);
             if self.tree.solve(rhs).is_ok() {
-                return true;
+                return Some(true);
             }
             factor *= 10.0;
         }
+        None
     }
 }
 

@@ -52,6 +52,19 @@ impl BlockTree {
         }
     }
 
+    /// y = H x.
+    pub fn multiply(&self, x: &[Vector6<f64>], y: &mut [Vector6<f64>]) {
+        for (i, yi) in y.iter_mut().enumerate() {
+            *yi = self.diag[i] * x[i];
+        }
+        for (i, p) in self.parent.iter().enumerate() {
+            if let Some(p) = *p {
+                y[i] += self.coupling[i] * x[p];
+                y[p] += self.coupling[i].transpose() * x[i];
+            }
+        }
+    }
+
     /// Solve H x = rhs in place of `rhs`. Leaves `self` unchanged.
     pub fn solve(&self, rhs: &mut [Vector6<f64>]) -> Result<(), NotPositiveDefinite> {
         let n = self.diag.len();
@@ -169,6 +182,12 @@ mod tests {
                 // Both are direct solves of a well-conditioned system: agreement to rounding.
                 assert!((x[i][k] - reference[6 * i + k]).abs() < 1e-10);
             }
+        }
+        // And multiply is the dense product: H x gives back the right-hand side.
+        let mut back = vec![Vector6::zeros(); n];
+        tree.multiply(&x, &mut back);
+        for (b, r) in back.iter().zip(&rhs) {
+            assert!((b - r).amax() < 1e-10);
         }
     }
 

@@ -15,8 +15,8 @@ use crate::model::eigenstrain::RestShapeState;
 use crate::model::field::FieldProgram;
 use crate::model::fluid::FluidLoads;
 use crate::model::integrator::{
-    BodyState, Configuration, ContactLoads, Dynamics, Loads, Mechanics, NewtonSettings, StepStats,
-    Stepper,
+    BodyState, Configuration, ContactLoads, Dynamics, Energy, Loads, Mechanics, NewtonSettings,
+    StepStats, Stepper, energy,
 };
 use crate::model::layers::LayerGrid;
 use crate::model::light::LightSource;
@@ -45,19 +45,17 @@ pub enum SimError {
     /// The scene asks for contradictory sub-models.
     #[error("{0}")]
     SubModels(#[from] submodels::Conflict),
-    /// The state stopped being finite.
+    /// A quantity of the run stopped being finite: the run cannot go on.
     #[error(
-        "diverged at step {step} (t = {time_s} s): {quantity} of segment {segment} is not finite; try a smaller solver.dt_s"
+        "diverged at step {step} (t = {time_s} s): {quantity} is not finite; try a smaller solver.dt_s"
     )]
     Diverged {
-        /// Step number.
+        /// Step number (1 = the first step).
         step: u64,
-        /// Sim time, s.
+        /// Sim time at the end of that step, s.
         time_s: f64,
-        /// Which quantity.
-        quantity: &'static str,
-        /// Which segment.
-        segment: usize,
+        /// Which quantity, and of which piece, e.g. `velocity of piece 3`.
+        quantity: String,
     },
 }
 
@@ -229,9 +227,11 @@ impl Simulation {
 
     /// Advance one mechanics step (and the chemistry when it is due).
     pub fn step(&mut self) -> Result<StepStats, SimError> {
-        if let Some(chem) = &mut self.chemistry
-            && chem.advance_if_due(self.time_s, &self.lights, &self.state.config)
-        {
+        let chemistry_advanced = self
+            .chemistry
+            .as_mut()
+            .is_some_and(|chem| chem.advance_if_due(self.time_s, &self.lights, &self.state.config));
+        if let Some(chem) = self.chemistry.as_ref().filter(|_| chemistry_advanced) {
             self.mech = Mechanics::new(&self.body, chem.rest());
             if let Some(fluid) = &mut self.fluid {
                 fluid.set_lengths(&self.body, &self.mech.length_m);
@@ -269,7 +269,7 @@ impl Simulation {
         );
         self.time_s = t_end;
         self.health.record(&stats);
-        self.check_finite()?;
+        self.check_finite(&stats, chemistry_advanced)?;
         self.odometry
             .update(centroid_m(&self.body, &self.state.config));
         Ok(stats)
@@ -288,23 +288,75 @@ impl Simulation {
         Ok(())
     }
 
-    fn check_finite(&self) -> Result<(), SimError> {
-        let c = &self.state.config;
-        let bad = |quantity: &'static str, segment: usize| SimError::Diverged {
-            step: self.health.steps,
-            time_s: self.time_s,
-            quantity,
-            segment,
-        };
-        for i in 0..c.position_m.len() {
-            if !c.position_m[i].iter().all(|v| v.is_finite()) {
-                return Err(bad("position", i));
-            }
-            if !c.orientation[i].coords.iter().all(|v| v.is_finite()) {
-                return Err(bad("orientation", i));
+    /// Stop the run at the first quantity of the step just taken that is not finite: the
+    /// Newton solve, every piece's pose and velocities, rest shape and length, the contact
+    /// forces, the applied field and the SP fractions (everything an observation is made
+    /// of, so no observation of a run that passed this check holds a NaN).
+    fn check_finite(&self, stats: &StepStats, chemistry_advanced: bool) -> Result<(), SimError> {
+        self.first_non_finite(stats, chemistry_advanced)
+            .map_or(Ok(()), |quantity| {
+                Err(SimError::Diverged {
+                    step: self.health.steps,
+                    time_s: self.time_s,
+                    quantity,
+                })
+            })
+    }
+
+    /// The first quantity that is not finite (the SP fractions only when the chemistry
+    /// stepped: they change nowhere else).
+    fn first_non_finite(&self, stats: &StepStats, chemistry_advanced: bool) -> Option<String> {
+        let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
+        if !stats.residual.is_finite() {
+            return Some("the Newton residual (gradient of the step's potential)".into());
+        }
+        if stats.update_norm.is_nan() {
+            return Some("the Newton update (no shift made the Newton matrix definite)".into());
+        }
+        let s = &self.state;
+        let rest = self.rest_shapes();
+        for i in 0..s.config.position_m.len() {
+            let checks: [(&str, &[f64]); 7] = [
+                ("position", s.config.position_m[i].as_slice()),
+                ("orientation", s.config.orientation[i].coords.as_slice()),
+                ("velocity", s.velocity_m_per_s[i].as_slice()),
+                (
+                    "angular velocity",
+                    s.angular_velocity_rad_per_s[i].as_slice(),
+                ),
+                (
+                    "rest curvature",
+                    std::slice::from_ref(&rest[i].curvature_per_m),
+                ),
+                (
+                    "rest axial strain",
+                    std::slice::from_ref(&rest[i].axial_strain),
+                ),
+                ("length", std::slice::from_ref(&self.mech.length_m[i])),
+            ];
+            if let Some((name, _)) = checks.iter().find(|(_, v)| !finite(v)) {
+                return Some(format!("the {name} of piece {i}"));
             }
         }
-        Ok(())
+        if let Some(c) = self
+            .contacts
+            .iter()
+            .find(|c| !(c.lagged_normal_force_n.is_finite() && finite(c.normal.as_slice())))
+        {
+            return Some(format!("the contact force on piece {}", c.piece));
+        }
+        if !finite(self.applied_field_t.as_slice()) {
+            return Some("the applied field".into());
+        }
+        let sp = self
+            .chemistry
+            .as_ref()
+            .filter(|_| chemistry_advanced)
+            .map(|c| c.mean_sp())
+            .unwrap_or_default();
+        sp.iter()
+            .position(|r| !r.is_finite())
+            .map(|i| format!("the SP fraction of piece {i}"))
     }
 
     /// The observable state now.
@@ -422,6 +474,18 @@ impl Simulation {
     /// Contact points found at the start of the last step.
     pub fn contacts(&self) -> &[ContactPoint] {
         &self.contacts
+    }
+
+    /// Mechanical energy now under the field acting and gravity (contact and bubble
+    /// terms left out), J.
+    pub fn energy(&self) -> Energy {
+        let loads = Loads {
+            field_t: self.applied_field_t,
+            gravity_m_per_s2: self.gravity_m_per_s2,
+            contact: None,
+            fluid: self.fluid.as_ref(),
+        };
+        energy(&self.body, &self.mech, &self.state, &loads)
     }
 
     /// Current mechanics (lengths, joint parameters).
