@@ -10,18 +10,8 @@ use std::f64::consts::PI;
 fn discrete(segments: usize, beta: f64, phi: f64, perturb: f64) -> (f64, f64, f64) {
     let mut c = Cantilever::new(segments);
     if perturb != 0.0 {
-        // Start slightly bent (a uniform small curvature) to leave an unstable equilibrium.
-        let n = segments as f64;
-        let placement = &mut c.state.config;
-        let ds = c.length_m / n;
-        let mut point = Vector3::zeros();
-        for i in 0..segments {
-            let angle = perturb * (i as f64 + 0.5) / n;
-            let q = nalgebra::UnitQuaternion::from_scaled_axis(Vector3::new(0.0, -angle, 0.0));
-            placement.orientation[i] = q;
-            placement.position_m[i] = point + q * Vector3::new(0.5 * ds, 0.0, 0.0);
-            point += q * Vector3::new(ds, 0.0, 0.0);
-        }
+        // Start slightly bent to leave an unstable equilibrium.
+        c.bend_uniformly(perturb);
     }
     let b = c.field_for_beta(beta);
     assert!(

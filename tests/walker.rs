@@ -3,20 +3,12 @@
 //! stop it, a field program steers it. Speeds are compared with thesis fig. 4.2F in the
 //! README table (`cargo run --release --example thesis_table`).
 
+mod common;
+
+use common::shipped_scene as scene;
 use gelsim::scene::Scene;
 use gelsim::sim::Simulation;
 use std::f64::consts::PI;
-
-/// The shipped scene `name` with text substitutions applied.
-fn scene(name: &str, edits: &[(&str, &str)]) -> Scene {
-    let path = format!("{}/launch_configs/{name}.yaml", env!("CARGO_MANIFEST_DIR"));
-    let mut text = std::fs::read_to_string(&path).unwrap();
-    for (from, to) in edits {
-        assert!(text.contains(from), "{name}: no {from:?} to replace");
-        text = text.replace(from, to);
-    }
-    Scene::from_yaml_str(&text).unwrap()
-}
 
 /// Sampled time series of a run.
 struct Run {

@@ -220,6 +220,13 @@ impl RobotRecording {
             return Ok(());
         }
         let o = sim.observe();
+        if let Some(field) = o.first_non_finite() {
+            return Err(RecordError::NonFinite {
+                path: rec.path().to_path_buf(),
+                time_s: t,
+                field,
+            });
+        }
         if state {
             rec.write(
                 &self.topics.pose,

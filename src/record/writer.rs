@@ -57,6 +57,17 @@ pub enum RecordError {
         /// The CDR error.
         source: cdr::CdrError,
     },
+    /// An observation with a NaN or infinity was about to be written (never happens for
+    /// a run whose divergence guard passed; refused so no such value reaches a file).
+    #[error("recording to {path}: not written at t = {time_s} s: {field} is not finite")]
+    NonFinite {
+        /// The file.
+        path: PathBuf,
+        /// Sim time of the observation, s.
+        time_s: f64,
+        /// The field of the observation.
+        field: String,
+    },
     /// One topic used with two types.
     #[error("recording to {path}: topic {topic} has type {existing}, not {requested}")]
     TopicType {

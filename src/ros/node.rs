@@ -18,6 +18,7 @@ use super::messages::{
 use crate::record::{self, Recorder, RobotRecording};
 use crate::scene::Scene;
 use crate::sim::Simulation;
+use crate::sim::observation::Observation;
 use crate::sim::schedule::Every;
 use crate::sim::submodels::Drive;
 use ros2_client::{
@@ -230,8 +231,22 @@ impl Robot {
         Ok(())
     }
 
-    fn publish_state(&self, rec: &mut Option<Recorder>) -> Result<(), Box<dyn Error>> {
+    /// The observation to publish; an error if any of it is not finite (nothing is then
+    /// published or recorded).
+    fn sound_observation(&self) -> Result<Observation, Box<dyn Error>> {
         let o = self.sim.observe();
+        match o.first_non_finite() {
+            None => Ok(o),
+            Some(field) => Err(format!(
+                "robot {}: not published at t = {} s: {field} is not finite",
+                self.namespace, o.time_s
+            )
+            .into()),
+        }
+    }
+
+    fn publish_state(&self, rec: &mut Option<Recorder>) -> Result<(), Box<dyn Error>> {
+        let o = self.sound_observation()?;
         let ns = &self.namespace;
         let pose = convert::pose_stamped(&o, WORLD_FRAME);
         let span = convert::leg_span(&o, &self.base_frame());
@@ -255,7 +270,7 @@ impl Robot {
     }
 
     fn publish_body(&self, rec: &mut Option<Recorder>) -> Result<(), Box<dyn Error>> {
-        let o = self.sim.observe();
+        let o = self.sound_observation()?;
         let ns = &self.namespace;
         let state = convert::body_state(&o, WORLD_FRAME);
         let header = convert::header(o.time_s, WORLD_FRAME);
@@ -431,7 +446,14 @@ pub fn run(config: &NodeConfig) -> Result<(), Box<dyn Error>> {
         t += dt;
         for r in &mut robots {
             while r.sim.time_s() + 0.5 * r.sim.dt_s() <= t {
-                r.sim.step()?;
+                if let Err(e) = r.sim.step() {
+                    // A diverged robot stops the node; the recording is finished, holding
+                    // everything up to the last sound state.
+                    if let Some(rec) = rec.take() {
+                        rec.finish()?;
+                    }
+                    return Err(format!("robot {}: {e}", r.namespace).into());
+                }
             }
         }
         if let Pacing::RealTime(factor) = config.pacing {

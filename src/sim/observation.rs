@@ -82,6 +82,44 @@ pub struct Observation {
     pub pieces: Vec<PieceState>,
 }
 
+impl Observation {
+    /// The first field that is not finite, by name (`None` for a sound observation).
+    /// Adapters check it before writing a message: no NaN or infinity leaves the sim.
+    pub fn first_non_finite(&self) -> Option<String> {
+        let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
+        let scalars = [
+            self.time_s,
+            self.travelled_m,
+            self.path_length_m,
+            self.heading_rad,
+            self.leg_span_m,
+            self.arm_span_m.unwrap_or(0.0),
+            self.mean_sp_fraction,
+        ];
+        let fields: [(&str, &[f64]); 5] = [
+            ("centroid_m", &self.centroid_m),
+            ("displacement_m", &self.displacement_m),
+            ("orientation_xyzw", &self.orientation_xyzw),
+            ("field_t", &self.field_t),
+            ("time_s, distances, heading, spans or SP", &scalars),
+        ];
+        if let Some((name, _)) = fields.iter().find(|(_, v)| !finite(v)) {
+            return Some((*name).to_string());
+        }
+        if let Some(l) = self
+            .limbs
+            .iter()
+            .find(|l| !(finite(&l.tip_m) && l.bend_curvature_per_m.is_finite()))
+        {
+            return Some(format!("limb {}", l.name));
+        }
+        self.pieces
+            .iter()
+            .position(|p| !(finite(&p.position_m) && finite(&p.orientation_xyzw)))
+            .map(|i| format!("pose of piece {i}"))
+    }
+}
+
 /// Mass-weighted centroid of `body` in `config`, m.
 pub fn centroid_m(body: &Body, config: &Configuration) -> Vector3<f64> {
     body.segments

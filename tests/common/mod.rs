@@ -82,6 +82,22 @@ impl Cantilever {
         }
     }
 
+    /// Bend the rod at uniform curvature toward +z, the tip tangent turned by `tip_angle`
+    /// rad from the clamp.
+    pub fn bend_uniformly(&mut self, tip_angle: f64) {
+        let n = self.body.segments.len();
+        let ds = self.length_m / n as f64;
+        let config = &mut self.state.config;
+        let mut point = Vector3::zeros();
+        for i in 0..n {
+            let angle = tip_angle * (i as f64 + 0.5) / n as f64;
+            let q = nalgebra::UnitQuaternion::from_scaled_axis(Vector3::new(0.0, -angle, 0.0));
+            config.orientation[i] = q;
+            config.position_m[i] = point + q * Vector3::new(0.5 * ds, 0.0, 0.0);
+            point += q * Vector3::new(ds, 0.0, 0.0);
+        }
+    }
+
     /// Out-of-plane bending stiffness EI of the section, N·m².
     pub fn bending_stiffness(&self) -> f64 {
         let s = &self.body.segments[0];
@@ -229,4 +245,18 @@ pub fn displacement_per_cycle(
         at.push(Vector3::from(sim.observe().centroid_m));
     }
     ((at[cycles] - at[0]) / cycles as f64, at)
+}
+
+use gelsim::scene::Scene;
+
+/// The shipped scene `launch_configs/<name>.yaml` with text substitutions applied (each
+/// must match).
+pub fn shipped_scene(name: &str, edits: &[(&str, &str)]) -> Scene {
+    let path = format!("{}/launch_configs/{name}.yaml", env!("CARGO_MANIFEST_DIR"));
+    let mut text = std::fs::read_to_string(&path).unwrap();
+    for (from, to) in edits {
+        assert!(text.contains(from), "{name}: no {from:?} to replace");
+        text = text.replace(from, to);
+    }
+    Scene::from_yaml_str(&text).unwrap()
 }
