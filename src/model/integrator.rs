@@ -599,7 +599,8 @@ impl Stepper {
         for _ in 0..=3 * self.pairs.len() {
             self.multiply_exact(&d, &mut hd);
             let curvature = dot(&d, &hd);
-            if !(curvature > 0.0) {
+            // Not positive (or NaN): H is not positive definite along d.
+            if curvature.is_nan() || curvature <= 0.0 {
                 break;
             }
             let step = rz / curvature;

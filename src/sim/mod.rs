@@ -47,7 +47,8 @@ pub enum SimError {
     SubModels(#[from] submodels::Conflict),
     /// A quantity of the run stopped being finite: the run cannot go on.
     #[error(
-        "diverged at step {step} (t = {time_s} s): {quantity} is not finite; try a smaller solver.dt_s"
+        "diverged at step {step} (t = {time_s} s): {quantity} is not finite; the run stops \
+         here (a smaller solver.dt_s or less extreme scene values may avoid it)"
     )]
     Diverged {
         /// Step number (1 = the first step).
@@ -315,7 +316,7 @@ impl Simulation {
         }
         let s = &self.state;
         let rest = self.rest_shapes();
-        for i in 0..s.config.position_m.len() {
+        for (i, rest) in rest.iter().enumerate() {
             let checks: [(&str, &[f64]); 7] = [
                 ("position", s.config.position_m[i].as_slice()),
                 ("orientation", s.config.orientation[i].coords.as_slice()),
@@ -326,11 +327,11 @@ impl Simulation {
                 ),
                 (
                     "rest curvature",
-                    std::slice::from_ref(&rest[i].curvature_per_m),
+                    std::slice::from_ref(&rest.curvature_per_m),
                 ),
                 (
                     "rest axial strain",
-                    std::slice::from_ref(&rest[i].axial_strain),
+                    std::slice::from_ref(&rest.axial_strain),
                 ),
                 ("length", std::slice::from_ref(&self.mech.length_m[i])),
             ];
@@ -491,5 +492,55 @@ impl Simulation {
     /// Current mechanics (lengths, joint parameters).
     pub fn mechanics(&self) -> &Mechanics {
         &self.mech
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The guard names each kind of quantity it checks, with the piece.
+    #[test]
+    fn the_guard_names_the_quantity_and_the_piece() {
+        let text = std::fs::read_to_string(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/launch_configs/walker_floor_dark.yaml"
+        ))
+        .unwrap();
+        let mut sim = Simulation::from_scene(&Scene::from_yaml_str(&text).unwrap()).unwrap();
+        let stats = sim.step().unwrap();
+        assert!(!sim.contacts().is_empty(), "the walker rests on the floor");
+        let named = |sim: &Simulation| sim.first_non_finite(&stats, true);
+        assert_eq!(named(&sim), None);
+        type Spoil = fn(&mut Simulation);
+        let corrupt: [(Spoil, &str); 4] = [
+            (
+                |s| s.state.velocity_m_per_s[3].x = f64::NAN,
+                "the velocity of piece 3",
+            ),
+            (
+                |s| s.state.angular_velocity_rad_per_s[2].z = f64::INFINITY,
+                "the angular velocity of piece 2",
+            ),
+            (
+                |s| s.contacts[0].lagged_normal_force_n = f64::NAN,
+                "the contact force on piece",
+            ),
+            (|s| s.applied_field_t.y = f64::NAN, "the applied field"),
+        ];
+        for (spoil, name) in corrupt {
+            let mut bad = sim.clone();
+            spoil(&mut bad);
+            let found = named(&bad).unwrap_or_default();
+            assert!(found.starts_with(name), "{found:?} for {name:?}");
+        }
+        let diverged = StepStats {
+            residual: f64::NAN,
+            ..stats
+        };
+        assert!(
+            sim.first_non_finite(&diverged, false)
+                .is_some_and(|q| q.contains("Newton residual"))
+        );
     }
 }
