@@ -56,17 +56,51 @@ fn run_converged(scene: &Scene, duration_s: f64, each: impl FnMut(&Simulation)) 
     sim
 }
 
-/// Energy record of a passive run: (E(0), largest E(t) − E(0), E(0) − smallest E(t)), J.
-fn energy_excursion(scene: &Scene, duration_s: f64) -> (f64, f64, f64) {
-    let e0 = Simulation::from_scene(scene).unwrap().energy().total_j();
-    let (mut hi, mut lo) = (e0, e0);
+/// Energy record of a passive run, J: E(0), the largest E(t) − E(0), the largest rise over
+/// one step, and the energy released E(0) − min E(t).
+struct EnergyRecord {
+    start_j: f64,
+    above_start_j: f64,
+    step_rise_j: f64,
+    released_j: f64,
+}
+
+fn energy_record(scene: &Scene, duration_s: f64) -> EnergyRecord {
+    let start_j = Simulation::from_scene(scene).unwrap().energy().total_j();
+    let (mut hi, mut lo, mut last, mut step_rise) = (start_j, start_j, start_j, 0.0_f64);
     run_converged(scene, duration_s, |sim| {
         let e = sim.energy().total_j();
         assert!(e.is_finite());
         hi = hi.max(e);
         lo = lo.min(e);
+        step_rise = step_rise.max(e - last);
+        last = e;
     });
-    (e0, hi - e0, e0 - lo)
+    EnergyRecord {
+        start_j,
+        above_start_j: hi - start_j,
+        step_rise_j: step_rise,
+        released_j: start_j - lo,
+    }
+}
+
+/// Bounded energy: the energy released is positive and neither E(t) − E(0) nor any
+/// one-step rise exceeds [`ENERGY_RISE`] of it.
+fn assert_energy_bounded(case: &str, scene: &Scene, duration_s: f64) {
+    let r = energy_record(scene, duration_s);
+    eprintln!(
+        "{case}: E(0) {:.3e} J, released {:.3e} J, max above E(0) {:.3e} J, max step rise {:.3e} J",
+        r.start_j, r.released_j, r.above_start_j, r.step_rise_j
+    );
+    assert!(r.released_j > 0.0, "{case}: nothing moved");
+    assert!(
+        r.above_start_j <= ENERGY_RISE * r.released_j,
+        "{case}: E rose above E(0)"
+    );
+    assert!(
+        r.step_rise_j <= ENERGY_RISE * r.released_j,
+        "{case}: E rose over a step"
+    );
 }
 
 /// Backward Euler may raise E only where the potential curves down along a step, by
@@ -116,9 +150,7 @@ fn ultra_soft_gel_collapses_without_gaining_energy() {
         "{}",
         "{dt_s: 0.001}",
     );
-    let (e0, rise, released) = energy_excursion(&scene, 1.0);
-    eprintln!("ultra-soft: E0 {e0:.3e} J, rise {rise:.3e} J, released {released:.3e} J");
-    assert!(released > 0.0 && rise <= ENERGY_RISE * released);
+    assert_energy_bounded("ultra-soft", &scene, 1.0);
 }
 
 /// Stiff gel with strong reinforcement (G = 200 kPa, γ = 100: E along the wires 80 MPa,
@@ -162,9 +194,7 @@ fn very_strong_field_snaps_up_without_gaining_energy() {
         "{gravity_m_per_s2: [0, 0, 0]}",
         "{dt_s: 0.001}",
     );
-    let (e0, rise, released) = energy_excursion(&scene, 0.5);
-    eprintln!("β = {beta}: E0 {e0:.3e} J, rise {rise:.3e} J, released {released:.3e} J");
-    assert!(released > 0.0 && rise <= ENERGY_RISE * released);
+    assert_energy_bounded("β = 300", &scene, 0.5);
 }
 
 /// Antiparallel field just around the buckling threshold β_c = π²/4, where the straight
@@ -381,11 +411,8 @@ fn heavy_added_mass_run_does_not_gain_energy() {
         "{medium: {kind: water}}",
         "{dt_s: 0.001}",
     );
-    let (e0, rise, released) = energy_excursion(&scene, 1.0);
-    eprintln!(
-        "added mass ×{ratio:.1}: E0 {e0:.3e} J, rise {rise:.3e} J, released {released:.3e} J"
-    );
-    assert!(released > 0.0 && rise <= ENERGY_RISE * released);
+    eprintln!("added-mass ratio {ratio:.1}");
+    assert_energy_bounded("added mass", &scene, 1.0);
 }
 
 /// 200 segments per limb (801 pieces, 30 µm segments under a 0.5 mm sheet): the lit

@@ -796,6 +796,76 @@ mod tests {
     use super::*;
 
     #[test]
+    fn energy_of_a_moving_bent_strip() {
+        use crate::model::body::Sheet;
+        use crate::model::material::Material;
+        let sheet = Sheet {
+            thickness_m: 5e-4,
+            wire_angle_rad: 0.0,
+        };
+        let body = Body::strip(&Material::sp1(), sheet, 0.01, 0.005, 2, false);
+        let rest = vec![RestShapeState::flat(); 2];
+        let mech = Mechanics::new(&body, &rest);
+        let p = body.rest_placement(&rest);
+        let mut state = BodyState::at_rest(Configuration {
+            position_m: p.position_m,
+            orientation: p.orientation,
+        });
+        let (v, w) = (Vector3::new(0.1, 0.0, -0.2), Vector3::new(0.0, 3.0, 0.0));
+        state.velocity_m_per_s = vec![v; 2];
+        state.angular_velocity_rad_per_s = vec![w; 2];
+        let (g, b) = (Vector3::new(0.0, 0.0, -9.8), Vector3::new(0.0, 0.01, 0.0));
+        let loads = Loads {
+            field_t: b,
+            gravity_m_per_s2: g,
+            fluid: None,
+            contact: None,
+        };
+        let flat = energy(&body, &mech, &state, &loads);
+        let (s, i) = (&body.segments[0], mech.inertia_body[0]);
+        // Axis-aligned pieces: ωᵀIω = I_yy ω_y².
+        let kinetic = 2.0 * 0.5 * (s.mass_kg * v.norm_squared() + i.y * w.y * w.y);
+        assert!((flat.kinetic_j / kinetic - 1.0).abs() < 1e-12);
+        assert!(
+            flat.elastic_j.abs() < 1e-30,
+            "flat rest shape stores nothing"
+        );
+        let weight: f64 = body
+            .segments
+            .iter()
+            .zip(&state.config.position_m)
+            .map(|(s, x)| s.mass_kg * g.dot(x))
+            .sum();
+        let magnetic: f64 = body
+            .segments
+            .iter()
+            .map(|s| b.dot(&s.moment_body_am2))
+            .sum();
+        assert!((flat.potential_j + weight + magnetic).abs() < 1e-18);
+        // Turning the second piece by θ about y around the joint stores ½ k θ² there.
+        let theta = 0.1;
+        let q = UnitQuaternion::from_scaled_axis(Vector3::new(0.0, theta, 0.0));
+        let half = Vector3::new(0.5 * mech.length_m[0], 0.0, 0.0);
+        let joint_point = state.config.position_m[0] + half;
+        state.config.orientation[1] = q;
+        state.config.position_m[1] = joint_point + q * half;
+        let bent = energy(&body, &mech, &state, &loads);
+        let joint = mech
+            .joints
+            .iter()
+            .zip(&body.joints)
+            .find(|(_, j)| j.parent_body().is_some())
+            .unwrap()
+            .0;
+        let bending = 0.5 * joint.rotational_stiffness.y * theta * theta;
+        assert!(
+            (bent.elastic_j / bending - 1.0).abs() < 1e-9,
+            "{} vs {bending}",
+            bent.elastic_j
+        );
+    }
+
+    #[test]
     fn drag_dissipation_derivatives_match_finite_differences() {
         let r0 = exp(&Vector3::new(0.4, -0.7, 1.1))
             .to_rotation_matrix()
