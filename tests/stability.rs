@@ -257,7 +257,8 @@ fn instant_field_reversal_converges_in_dt() {
 
 /// Rotation above the step-out frequency: a free 30 × 5 × 0.5 mm strip in water (10
 /// pieces: coarse, it stays nearly straight) in a 5 mT field turning at 5 Hz in its plane.
-/// Its drag-limited step-out is m B/ζ ≈ 0.8 Hz, so it cannot follow and rocks
+/// Its drag-limited step-out m B/ζ is ≈ 0.75 Hz from the in-plane Stokes drag alone
+/// (ζ = 16 μ L³/36; form drag lowers it further), so it cannot follow and rocks
 /// back and forth (asynchronous regime): it turns at well under half the field's rate.
 /// Passes on **convergence when dt halves** of its heading after 1 s, i.e. the time step
 /// resolves the slipping, not only the field period.
