@@ -138,9 +138,9 @@ fn tip_z(sim: &Simulation) -> f64 {
 }
 
 /// Ultra-soft gel (G = 20 Pa, 1 % of sp1): a cantilever collapsing under its own weight
-/// in air (weight/bending ratio ρgAL³/EI ≈ 2e4, it hangs straight down). Passes on
-/// **bounded energy**: the run is passive, and a soft rod taking large rotations in few
-/// steps is where an implicit integrator could pump energy.
+/// in air (weight/bending ratio ρgAL³/EI ≈ 1e7, against 1e5 for sp1: it hangs straight
+/// down). Passes on **bounded energy**: the run is passive, and a soft rod taking large
+/// rotations in few steps is where an implicit integrator could pump energy.
 #[test]
 fn ultra_soft_gel_collapses_without_gaining_energy() {
     let scene = cantilever(
@@ -344,9 +344,9 @@ fn bright_light_curls_a_strip_into_a_closed_shape() {
 /// Light pulse trains and long dark relaxation: the fast PA gel (τ_sw = 15 s, k_D = 0.5/s)
 /// strip lit from above in three 5 s pulses, then 120 s (8 τ_sw) of dark. Mechanics at 50
 /// ms and 10 pieces (coarse: the free strip only follows its rest shape). Passes on
-/// **finite** and on the relaxation law: once the SP has reverted (e^{−k_D·30 s} ≈ 3e-7),
-/// the rest curvature decays exactly as e^{−t/τ_sw} (the update is the exact exponential),
-/// to 1e-3.
+/// **finite** and on the relaxation law: once the SP has reverted (at t = 60 s, 35 s after
+/// the last pulse, e^{−k_D·35 s} ≈ 3e-8), the rest curvature decays exactly as
+/// e^{−t/τ_sw} (the update is the exact exponential), to 1e-3.
 #[test]
 fn light_pulses_then_long_dark_relax_back_exponentially() {
     let pulses: String = (0..3)
@@ -416,7 +416,7 @@ fn heavy_added_mass_run_does_not_gain_energy() {
     assert_energy_bounded("added mass", &scene, 1.0);
 }
 
-/// 200 segments per limb (801 pieces, 30 µm segments under a 0.5 mm sheet): the lit
+/// 200 segments per limb (801 pieces, 12.5–15 µm segments of a 0.5 mm sheet): the lit
 /// walker (shipped `walker_floor_lit`) settling onto the floor, 50 ms only (the cost is
 /// per piece). Passes on **finite** and on resolution: its leg span at 50, 100 and 200
 /// segments per limb converges (the arcs' chords are second order in ds; 1.5–3 in the
@@ -494,7 +494,7 @@ fn steep_incline_with_high_friction_sticks() {
 }
 
 /// A 30-minute exposure: the shipped sp1 strip under 96 mW/cm² from above for 1800 s
-/// (3 τ_sw: 3× the shipped 10 min). Mechanics at 1 s steps (coarse: the free strip only
+/// (4 τ_sw: 3× the shipped 10 min). Mechanics at 1 s steps (coarse: the free strip only
 /// follows its slowly swelling rest shape). Passes on **finite**, SP within [0, 1], and
 /// **convergence when the chemistry dt halves** (4, 2, 1 s) of the rest curvature at
 /// 30 min: the photochemistry freezes the flux over a step, first order.
