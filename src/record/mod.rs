@@ -224,7 +224,6 @@ impl RobotRecording {
         let o = sim.observe();
         if let Some(field) = o.first_non_finite() {
             return Err(RecordError::NonFinite {
-                path: rec.path().to_path_buf(),
                 time_s: t,
                 field,
             });

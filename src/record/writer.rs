@@ -70,10 +70,8 @@ pub enum RecordError {
     },
     /// An observation with a NaN or infinity was about to be written (never happens for
     /// a run whose divergence guard passed; refused so no such value reaches a file).
-    #[error("recording to {path}: not written at t = {time_s} s: {field} is not finite")]
+    #[error("observation not written at t = {time_s} s: {field} is not finite")]
     NonFinite {
-        /// The file.
-        path: PathBuf,
         /// Sim time of the observation, s.
         time_s: f64,
         /// The field of the observation.
