@@ -1,9 +1,11 @@
 //! gelsim: a reduced-order magneto-photo-elastic simulator for soft hydrogel robots.
 //!
 //! Layering (DESIGN.md §2): `scene` (YAML) → [`model`] (pure physics, no I/O) →
-//! `sim` (stepper, sub-model choice, observations) → adapters (`cli`).
+//! `sim` (stepper, sub-model choice, observations) → planning ([`plan`]) and adapters
+//! (`cli`, `ros`, `record`).
 pub mod cli;
 pub mod model;
+pub mod plan;
 pub mod record;
 pub mod ros;
 pub mod scene;

@@ -184,6 +184,27 @@ impl Sense {
 }
 
 impl Rotating {
+    /// A field of amplitude `amplitude_t` (T) turning at `frequency_hz` (Hz) from `basis_u`
+    /// toward `basis_v` (made orthonormal by validation), phase 0, plus `offset_t` (T).
+    pub fn in_basis(
+        amplitude_t: f64,
+        frequency_hz: f64,
+        basis_u: [f64; 3],
+        basis_v: [f64; 3],
+        offset_t: [f64; 3],
+    ) -> Self {
+        Rotating {
+            amplitude_t,
+            frequency_hz,
+            phase_deg: 0.0,
+            sense: Sense::Ccw,
+            offset_t,
+            plane: None,
+            basis_u: Some(basis_u),
+            basis_v: Some(basis_v),
+        }
+    }
+
     /// Orthonormal (u, v) of the rotation plane; B starts along u and ccw turns it toward v.
     pub fn basis(&self) -> ([f64; 3], [f64; 3]) {
         match (self.plane, self.basis_u, self.basis_v) {

@@ -71,6 +71,11 @@ impl LocalSim {
         }
     }
 
+    /// Drive a copy of the state saved in `snapshot`; `reset` returns to it.
+    pub fn from_snapshot(snapshot: &Snapshot) -> Self {
+        LocalSim::new((*snapshot.0).clone())
+    }
+
     /// The simulation being driven.
     pub fn simulation(&self) -> &Simulation {
         &self.sim

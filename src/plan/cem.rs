@@ -1,0 +1,140 @@
+//! Cross-entropy method over a box of plan parameters: sample a population from a
+//! Gaussian, keep the cheapest candidates (elites), refit the Gaussian to them, repeat.
+//! Samples come from a ChaCha8 generator seeded by the caller, and rollouts return in
+//! plan order, so the plan is a function of the seed (serial or parallel alike).
+
+use super::rollout::{Outcome, Plan, Rollouts};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rand_distr::StandardNormal;
+
+/// What the planner optimises.
+pub trait Problem {
+    /// Lower and upper bound of every parameter.
+    fn bounds(&self) -> Vec<(f64, f64)>;
+    /// The plan a parameter vector stands for.
+    fn plan(&self, params: &[f64]) -> Plan;
+    /// Cost of a rollout's outcome (lower is better).
+    fn cost(&self, outcome: &Outcome) -> f64;
+}
+
+/// Budget and search widths.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CemSettings {
+    /// Candidates per iteration.
+    pub population: usize,
+    /// Candidates kept to refit the distribution (1 ..= population).
+    pub elites: usize,
+    /// Iterations.
+    pub iterations: usize,
+    /// Initial standard deviation, as a fraction of each parameter's range.
+    pub initial_std: f64,
+    /// Floor of the standard deviation, as a fraction of each parameter's range.
+    pub min_std: f64,
+    /// Seed of the sampler.
+    pub seed: u64,
+}
+
+/// The state after one iteration.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Iteration {
+    /// 0-based.
+    pub index: usize,
+    /// Cheapest cost found so far.
+    pub best_cost: f64,
+    /// Mean cost of this iteration's elites.
+    pub elite_cost: f64,
+    /// Rollouts of this iteration that failed (cost +∞).
+    pub failed: usize,
+    /// Distribution mean after refitting.
+    pub mean: Vec<f64>,
+    /// Distribution standard deviation after refitting.
+    pub std: Vec<f64>,
+}
+
+/// The plan found.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CemResult {
+    /// Parameters of the cheapest rollout.
+    pub params: Vec<f64>,
+    /// Its cost.
+    pub cost: f64,
+    /// Every iteration.
+    pub iterations: Vec<Iteration>,
+    /// Rollouts run.
+    pub rollouts: usize,
+}
+
+/// Search `problem` from the saved state `from`, calling `progress` after each iteration.
+pub fn optimise<R: Rollouts, P: Problem>(
+    rollouts: &mut R,
+    from: &R::Snapshot,
+    problem: &P,
+    settings: &CemSettings,
+    mut progress: impl FnMut(&Iteration),
+) -> CemResult {
+    let bounds = problem.bounds();
+    let width: Vec<f64> = bounds.iter().map(|(lo, hi)| hi - lo).collect();
+    let mut mean: Vec<f64> = bounds.iter().map(|(lo, hi)| 0.5 * (lo + hi)).collect();
+    let mut std: Vec<f64> = width.iter().map(|w| settings.initial_std * w).collect();
+    let elites = settings.elites.clamp(1, settings.population.max(1));
+    let mut rng = ChaCha8Rng::seed_from_u64(settings.seed);
+    let mut best: Option<(Vec<f64>, f64)> = None;
+    let mut iterations = Vec::with_capacity(settings.iterations);
+    for index in 0..settings.iterations {
+        let candidates: Vec<Vec<f64>> = (0..settings.population)
+            .map(|_| {
+                bounds
+                    .iter()
+                    .enumerate()
+                    .map(|(k, (lo, hi))| {
+                        let z: f64 = rng.sample(StandardNormal);
+                        (mean[k] + std[k] * z).clamp(*lo, *hi)
+                    })
+                    .collect()
+            })
+            .collect();
+        let plans: Vec<Plan> = candidates.iter().map(|c| problem.plan(c)).collect();
+        let costs: Vec<f64> = rollouts
+            .rollouts(from, &plans)
+            .iter()
+            .map(|r| r.as_ref().map_or(f64::INFINITY, |o| problem.cost(o)))
+            .collect();
+        let mut order: Vec<usize> = (0..candidates.len()).collect();
+        order.sort_by(|&a, &b| costs[a].total_cmp(&costs[b]));
+        let elite = &order[..elites.min(order.len())];
+        if let Some(&first) = elite.first()
+            && best.as_ref().is_none_or(|(_, c)| costs[first] < *c)
+        {
+            best = Some((candidates[first].clone(), costs[first]));
+        }
+        for k in 0..bounds.len() {
+            let n = elite.len() as f64;
+            let m = elite.iter().map(|&i| candidates[i][k]).sum::<f64>() / n;
+            let var = elite
+                .iter()
+                .map(|&i| (candidates[i][k] - m).powi(2))
+                .sum::<f64>()
+                / n;
+            mean[k] = m;
+            std[k] = var.sqrt().max(settings.min_std * width[k]);
+        }
+        let iteration = Iteration {
+            index,
+            best_cost: best.as_ref().map_or(f64::INFINITY, |(_, c)| *c),
+            elite_cost: elite.iter().map(|&i| costs[i]).sum::<f64>() / elite.len() as f64,
+            failed: costs.iter().filter(|c| c.is_infinite()).count(),
+            mean: mean.clone(),
+            std: std.clone(),
+        };
+        progress(&iteration);
+        iterations.push(iteration);
+    }
+    let (params, cost) = best.unwrap_or((mean, f64::INFINITY));
+    CemResult {
+        params,
+        cost,
+        iterations,
+        rollouts: settings.iterations * settings.population,
+    }
+}

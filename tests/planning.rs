@@ -1,0 +1,161 @@
+//! Planning over lockstep simulations (issue 6): snapshots restore bit for bit, parallel
+//! rollouts equal serial ones, the cross-entropy planner is a function of its seed, and
+//! the waypoint controller walks the lit walker through a short course. Sized for debug
+//! builds: seconds of sim time per rollout.
+
+use gelsim::plan::cem::{CemSettings, optimise};
+use gelsim::plan::gait::Gait;
+use gelsim::plan::path::distance;
+use gelsim::plan::rollout::{Parallel, Plan, Rollouts, Segment, Serial};
+use gelsim::plan::walker_goal::WalkerGoal;
+use gelsim::plan::waypoints::{WaypointSettings, follow};
+use gelsim::scene::{Command, Light, Scene};
+use gelsim::sim::Simulation;
+use gelsim::sim::lockstep::{Advance, LocalSim, Lockstep};
+use gelsim::sim::submodels::Drive;
+
+const WALKER: &str = include_str!("../launch_configs/walker_floor_lit.yaml");
+
+/// The lit walker on the floor, driven by commands.
+fn walker() -> LocalSim {
+    let scene = Scene::from_yaml_str(WALKER).unwrap();
+    LocalSim::new(Simulation::from_scene_for(&scene, Drive::Commanded).unwrap())
+}
+
+const GAIT: Gait = Gait {
+    amplitude_t: 0.016,
+    frequency_hz: 0.7,
+};
+
+/// Walk, turn, and switch the light off: field, contact and chemistry all change.
+fn plan() -> Plan {
+    vec![
+        Segment {
+            commands: vec![GAIT.turn(0.3)],
+            advance: Advance::Duration(0.5),
+        },
+        Segment {
+            commands: vec![
+                GAIT.walk(0.3),
+                Command::Light(Light::new("bottom", [0.0, 0.0, 1.0], 0.0, None)),
+            ],
+            advance: Advance::Steps(150),
+        },
+    ]
+}
+
+#[test]
+fn a_restored_snapshot_replays_bit_for_bit() {
+    let mut sim = walker();
+    let initial = sim.step(&[], Advance::Steps(0)).unwrap();
+    sim.step(&[GAIT.walk(0.0)], Advance::Duration(1.0)).unwrap();
+    let snapshot = sim.snapshot().unwrap();
+    let at_snapshot = sim.step(&[], Advance::Steps(0)).unwrap();
+    let first: Vec<_> = plan()
+        .iter()
+        .map(|s| sim.step(&s.commands, s.advance).unwrap())
+        .collect();
+    assert_ne!(
+        first.last(),
+        Some(&at_snapshot),
+        "the plan moves the walker"
+    );
+    assert_eq!(sim.restore(&snapshot).unwrap(), at_snapshot);
+    let second: Vec<_> = plan()
+        .iter()
+        .map(|s| sim.step(&s.commands, s.advance).unwrap())
+        .collect();
+    // Every field of every observation (poses of all pieces, field, SP), exactly.
+    assert_eq!(first, second);
+    assert_eq!(sim.reset().unwrap(), initial);
+}
+
+#[test]
+fn parallel_rollouts_equal_serial_ones_bit_for_bit() {
+    let mut sim = walker();
+    sim.step(&[GAIT.walk(0.0)], Advance::Duration(0.5)).unwrap();
+    let from = sim.snapshot().unwrap();
+    let plans: Vec<Plan> = [-0.2, 0.0, 0.2]
+        .iter()
+        .map(|h| {
+            vec![Segment {
+                commands: vec![GAIT.turn(*h)],
+                advance: Advance::Duration(1.0),
+            }]
+        })
+        .collect();
+    let serial = Serial(sim).rollouts(&from, &plans);
+    let parallel = Parallel::new(2).unwrap().rollouts(&from, &plans);
+    let serial: Vec<_> = serial.into_iter().map(Result::unwrap).collect();
+    let parallel: Vec<_> = parallel.into_iter().map(Result::unwrap).collect();
+    assert_eq!(serial, parallel);
+    assert_ne!(
+        serial[0], serial[2],
+        "different headings, different outcomes"
+    );
+}
+
+#[test]
+fn cem_plan_is_a_function_of_the_seed() {
+    let problem = WalkerGoal {
+        goal_m: [0.3e-3, 0.1e-3],
+        segments: 1,
+        turn_s: 0.5,
+        walk_s: 1.0,
+        frequency_hz: (0.3, 0.7),
+        amplitude_t: (0.0115, 0.016),
+        heading_rad: (-0.5, 0.5),
+    };
+    let settings = |seed| CemSettings {
+        population: 4,
+        elites: 2,
+        iterations: 2,
+        initial_std: 0.3,
+        min_std: 0.02,
+        seed,
+    };
+    let mut sim = walker();
+    let from = sim.snapshot().unwrap();
+    let mut pool = Parallel::new(2).unwrap();
+    let a = optimise(&mut pool, &from, &problem, &settings(7), |_| {});
+    let b = optimise(&mut Serial(sim), &from, &problem, &settings(7), |_| {});
+    let c = optimise(&mut pool, &from, &problem, &settings(8), |_| {});
+    assert_eq!(a.rollouts, 8);
+    assert!(a.cost.is_finite());
+    // Same seed: the same plan, cost and search history, on two threads or on one.
+    assert_eq!(a, b);
+    assert_ne!(a.params, c.params, "another seed samples other candidates");
+}
+
+#[test]
+fn waypoint_controller_reaches_a_short_course() {
+    // Ahead, then 45° left: about 1.9 mm of path, ≈ 25 s at the 16 mT speed (≈ 75 µm/s).
+    let course = [[0.8e-3, 0.0], [1.6e-3, 0.8e-3]];
+    let mut settings = WaypointSettings::walker();
+    // Twice the time of walking the polyline at 75 µm/s plus four 15° turns: a walker that
+    // wanders or tumbles runs out of time.
+    settings.time_limit_s = 2.0 * (1.93e-3 / 75e-6) + 4.0 * 2.0 * GAIT.period_s();
+    let mut sim = walker();
+    let report = follow(&mut sim, &course, &settings, |_| {}).unwrap();
+    println!(
+        "reached at {:?} s, path error mean {:.3} mm, max {:.3} mm",
+        report.reached_s,
+        1e3 * report.path_error.mean_m,
+        1e3 * report.path_error.max_m
+    );
+    assert_eq!(
+        report.reached_s.len(),
+        course.len(),
+        "{:?}",
+        report.reached_s
+    );
+    // Each waypoint counts when the centroid was within the reach radius at a decision.
+    for (t, w) in report.reached_s.iter().zip(&course) {
+        let s = report
+            .samples
+            .iter()
+            .rfind(|s| s.time_s <= *t)
+            .expect("a sample before reaching");
+        assert!(distance(s.position_m, *w) <= settings.reach_radius_m);
+    }
+}
