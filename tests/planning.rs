@@ -1,6 +1,6 @@
 //! Planning over lockstep simulations (issue 6): snapshots restore bit for bit, parallel
 //! rollouts equal serial ones, the cross-entropy planner is a function of its seed, and
-//! the waypoint controller walks the lit walker through a short course. Sized for debug
+//! the waypoint controller walks the lit walker through the example's course. Sized for debug
 //! builds: seconds of sim time per rollout.
 
 use gelsim::plan::cem::{CemSettings, optimise};
@@ -8,7 +8,7 @@ use gelsim::plan::gait::Gait;
 use gelsim::plan::path::distance;
 use gelsim::plan::rollout::{Parallel, Plan, Rollouts, Segment, Serial};
 use gelsim::plan::walker_goal::WalkerGoal;
-use gelsim::plan::waypoints::{WaypointSettings, follow};
+use gelsim::plan::waypoints::{Sample, WALKER_COURSE_M, WaypointSettings, follow};
 use gelsim::scene::{Command, Light, Scene};
 use gelsim::sim::Simulation;
 use gelsim::sim::lockstep::{Advance, LocalSim, Lockstep};
@@ -128,13 +128,18 @@ fn cem_plan_is_a_function_of_the_seed() {
 }
 
 #[test]
-fn waypoint_controller_reaches_a_short_course() {
-    // Ahead, then 45° left: about 1.9 mm of path, ≈ 25 s at the 16 mT speed (≈ 75 µm/s).
-    let course = [[0.8e-3, 0.0], [1.6e-3, 0.8e-3]];
+fn waypoint_controller_walks_the_example_course() {
+    let course = WALKER_COURSE_M;
+    let length_m: f64 = std::iter::once([0.0, 0.0])
+        .chain(course)
+        .collect::<Vec<_>>()
+        .windows(2)
+        .map(|w| distance(w[0], w[1]))
+        .sum();
     let mut settings = WaypointSettings::walker();
-    // Twice the time of walking the polyline at 75 µm/s plus four 15° turns: a walker that
-    // wanders or tumbles runs out of time.
-    settings.time_limit_s = 2.0 * (1.93e-3 / 75e-6) + 4.0 * 2.0 * GAIT.period_s();
+    // Twice the time of walking the polyline at the 16 mT speed (75 µm/s, README table):
+    // a walker that wanders or tumbles runs out of time.
+    settings.time_limit_s = 2.0 * length_m / 75e-6;
     let mut sim = walker();
     let report = follow(&mut sim, &course, &settings, |_| {}).unwrap();
     println!(
@@ -149,13 +154,15 @@ fn waypoint_controller_reaches_a_short_course() {
         "{:?}",
         report.reached_s
     );
-    // Each waypoint counts when the centroid was within the reach radius at a decision.
+    // Reached means the centroid was within the reach radius (0.5 mm, see
+    // `WaypointSettings::walker`) at a decision.
     for (t, w) in report.reached_s.iter().zip(&course) {
-        let s = report
+        let at = |s: &&Sample| s.time_s <= *t;
+        let p = report
             .samples
             .iter()
-            .rfind(|s| s.time_s <= *t)
-            .expect("a sample before reaching");
-        assert!(distance(s.position_m, *w) <= settings.reach_radius_m);
+            .rfind(at)
+            .map_or([0.0; 2], |s| s.position_m);
+        assert!(distance(p, *w) <= settings.reach_radius_m, "{p:?} vs {w:?}");
     }
 }

@@ -7,6 +7,11 @@ use super::path::{PathError, Point, distance};
 use crate::sim::lockstep::{Advance, Lockstep};
 use crate::sim::observation::Observation;
 
+/// The course of the waypoint example and test, world x–y, m: from the start (origin,
+/// heading +x) 1.5 mm ahead, then 45° left, then 90° left; 4.4 mm of polyline, about a
+/// minute at the walker's 16 mT speed.
+pub const WALKER_COURSE_M: [Point; 3] = [[1.5e-3, 0.0], [2.5e-3, 1.0e-3], [2.5e-3, 2.5e-3]];
+
 /// How the controller decides.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WaypointSettings {

@@ -1,0 +1,37 @@
+//! Shared by the planning examples: the output folder, commanded shipped scenes, CSV.
+
+use gelsim::scene::Scene;
+use gelsim::sim::Simulation;
+use gelsim::sim::submodels::Drive;
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+
+/// The folder named by the first argument (default `target/planning`), created.
+pub fn out_dir() -> PathBuf {
+    let dir = std::env::args()
+        .nth(1)
+        .map_or_else(|| PathBuf::from("target/planning"), PathBuf::from);
+    std::fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display()));
+    dir
+}
+
+/// The shipped scene `launch_configs/<name>.yaml`, built to be driven by commands.
+pub fn commanded(name: &str) -> Simulation {
+    let path = format!("{}/launch_configs/{name}.yaml", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
+    let scene = Scene::from_yaml_str(&text).unwrap_or_else(|e| panic!("{path}: {e}"));
+    Simulation::from_scene_for(&scene, Drive::Commanded).unwrap()
+}
+
+/// Write `rows` under `header` (comma-separated) to `path`.
+pub fn write_csv(path: &Path, header: &str, rows: impl IntoIterator<Item = String>) {
+    let mut f =
+        BufWriter::new(File::create(path).unwrap_or_else(|e| panic!("{}: {e}", path.display())));
+    writeln!(f, "{header}").unwrap();
+    for row in rows {
+        writeln!(f, "{row}").unwrap();
+    }
+    f.flush().unwrap();
+    println!("wrote {}", path.display());
+}
