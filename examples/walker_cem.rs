@@ -44,6 +44,7 @@ fn main() {
         min_std: 0.02,
         seed: 2026,
     };
+    let rollout_s = problem.segments as f64 * (problem.turn_s + problem.walk_s);
     let mut start = LocalSim::new(common::commanded("walker_floor_lit"));
     let from = start.snapshot().unwrap();
     let mut bench = Vec::new();
@@ -63,16 +64,23 @@ fn main() {
             )
         });
         let wall_s = wall.elapsed().as_secs_f64();
-        let sim_s = result.rollouts as f64 * 2.0 * (problem.turn_s + problem.walk_s);
+        let sim_s = result.rollouts as f64 * rollout_s;
         println!(
             "{threads} thread(s): {} rollouts of {:.0} s in {wall_s:.1} s: {:.2} rollouts/s (real-time factor {:.0})",
             result.rollouts,
-            2.0 * (problem.turn_s + problem.walk_s),
+            rollout_s,
             result.rollouts as f64 / wall_s,
             sim_s / wall_s
         );
         bench.push((threads, result.rollouts as f64 / wall_s));
         results.push(result);
+    }
+    // Other processes share the cores: the figures above are for this load.
+    if let Ok(load) = std::fs::read_to_string("/proc/loadavg") {
+        println!(
+            "load average while planning (1, 5, 15 min): {}",
+            load.trim()
+        );
     }
     let same = results[0] == results[1];
     println!("same seed, 1 and 2 threads: identical plans: {same}");
@@ -150,7 +158,7 @@ fn main() {
         .map(|o| (1e3 * o.centroid_m[0], 1e3 * o.centroid_m[1]))
         .collect();
     plot_path(&out.join("cem.svg"), &xy, problem.goal_m);
-    plot_bench(&out.join("cem_bench.svg"), &bench);
+    plot_bench(&out.join("cem_bench.svg"), &bench, rollout_s);
 }
 
 /// The replayed centroid path and the goal, mm.
@@ -186,6 +194,7 @@ fn plot_path(path: &std::path::Path, xy: &[(f64, f64)], goal_m: [f64; 2]) {
         .legend(|(x, y)| Cross::new((x + 10, y), 5, RED));
     chart
         .configure_series_labels()
+        .position(SeriesLabelPosition::UpperLeft)
         .border_style(BLACK)
         .background_style(WHITE)
         .draw()
@@ -195,13 +204,13 @@ fn plot_path(path: &std::path::Path, xy: &[(f64, f64)], goal_m: [f64; 2]) {
 }
 
 /// Rollouts per second against worker threads.
-fn plot_bench(path: &std::path::Path, bench: &[(usize, f64)]) {
+fn plot_bench(path: &std::path::Path, bench: &[(usize, f64)], rollout_s: f64) {
     let root = SVGBackend::new(path, (600, 400)).into_drawing_area();
     root.fill(&WHITE).unwrap();
     let top = bench.iter().map(|b| b.1).fold(0.0, f64::max) * 1.2;
     let mut chart = ChartBuilder::on(&root)
         .caption(
-            "planner rollouts per second (40 s walker rollouts)",
+            format!("planner rollouts per second ({rollout_s:.0} s walker rollouts)"),
             ("sans-serif", 18),
         )
         .margin(15)
@@ -214,6 +223,7 @@ fn plot_bench(path: &std::path::Path, bench: &[(usize, f64)]) {
         .x_desc("rayon threads")
         .y_desc("rollouts / s")
         .x_labels(bench.len())
+        .x_label_formatter(&|t| format!("{t:.0}"))
         .draw()
         .unwrap();
     chart
