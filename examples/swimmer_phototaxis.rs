@@ -61,7 +61,7 @@ fn main() {
         .sum::<f64>()
         / tail.len() as f64;
     println!(
-        "after {:.0} s: steered x = {:+.2} mm (target {:+.2} mm), spot kept on the +x wing: x = {:+.2} mm; both rose {:.1} mm",
+        "after {:.0} s: steered x = {:+.2} mm (target {:+.2} mm), spot kept on the +x wing: x = {:+.2} mm; the steered swimmer rose {:.1} mm",
         settings.duration_s,
         1e3 * s[0],
         1e3 * TARGET_X_M,

@@ -47,7 +47,12 @@ fn main() {
             )
         }),
     );
-    plot(&out.join("waypoints.svg"), &report.samples, &settings);
+    plot(
+        &out.join("waypoints.svg"),
+        report.start_m,
+        &report.samples,
+        &settings,
+    );
     for (i, t) in report.reached_s.iter().enumerate() {
         println!("waypoint {} reached at t = {t:.1} s", i + 1);
     }
@@ -67,7 +72,7 @@ fn main() {
 }
 
 /// Trajectory (mm), waypoints with their reach circles and the reference polyline.
-fn plot(path: &std::path::Path, samples: &[Sample], s: &WaypointSettings) {
+fn plot(path: &std::path::Path, start_m: [f64; 2], samples: &[Sample], s: &WaypointSettings) {
     let root = SVGBackend::new(path, (700, 700)).into_drawing_area();
     root.fill(&WHITE).unwrap();
     let mut chart = ChartBuilder::on(&root)
@@ -87,7 +92,7 @@ fn plot(path: &std::path::Path, samples: &[Sample], s: &WaypointSettings) {
         .draw()
         .unwrap();
     let mm = |p: [f64; 2]| (1e3 * p[0], 1e3 * p[1]);
-    let mut reference = vec![(0.0, 0.0)];
+    let mut reference = vec![mm(start_m)];
     reference.extend(WALKER_COURSE_M.iter().map(|p| mm(*p)));
     chart
         .draw_series(LineSeries::new(reference, BLACK.stroke_width(1)))
@@ -96,7 +101,7 @@ fn plot(path: &std::path::Path, samples: &[Sample], s: &WaypointSettings) {
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK));
     chart
         .draw_series(LineSeries::new(
-            samples.iter().map(|s| mm(s.position_m)),
+            std::iter::once(mm(start_m)).chain(samples.iter().map(|s| mm(s.position_m))),
             BLUE.stroke_width(2),
         ))
         .unwrap()
