@@ -76,12 +76,12 @@ fn main() {
         results.push(result);
     }
     // Other processes share the cores: the figures above are for this load.
-    if let Ok(load) = std::fs::read_to_string("/proc/loadavg") {
-        println!(
-            "load average while planning (1, 5, 15 min): {}",
-            load.trim()
-        );
-    }
+    let cores = std::thread::available_parallelism().map_or(0, |n| n.get());
+    let load = std::fs::read_to_string("/proc/loadavg").unwrap_or_default();
+    println!(
+        "{cores} cores; load average after planning (1, 5, 15 min, …): {}",
+        load.trim()
+    );
     let same = results[0] == results[1];
     println!("same seed, 1 and 2 threads: identical plans: {same}");
     assert!(same, "the plan must not depend on the thread count");
