@@ -21,7 +21,7 @@ pub trait Problem {
 /// Budget and search widths.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CemSettings {
-    /// Candidates per iteration.
+    /// Candidates per iteration (≥ 1).
     pub population: usize,
     /// Candidates kept to refit the distribution (1 ..= population).
     pub elites: usize,
@@ -73,11 +73,12 @@ pub fn optimise<R: Rollouts, P: Problem>(
     settings: &CemSettings,
     mut progress: impl FnMut(&Iteration),
 ) -> CemResult {
+    assert!(settings.population >= 1, "CEM needs at least one candidate");
     let bounds = problem.bounds();
     let width: Vec<f64> = bounds.iter().map(|(lo, hi)| hi - lo).collect();
     let mut mean: Vec<f64> = bounds.iter().map(|(lo, hi)| 0.5 * (lo + hi)).collect();
     let mut std: Vec<f64> = width.iter().map(|w| settings.initial_std * w).collect();
-    let elites = settings.elites.clamp(1, settings.population.max(1));
+    let elites = settings.elites.clamp(1, settings.population);
     let mut rng = ChaCha8Rng::seed_from_u64(settings.seed);
     let mut best: Option<(Vec<f64>, f64)> = None;
     let mut iterations = Vec::with_capacity(settings.iterations);

@@ -1,6 +1,7 @@
-//! Planning over lockstep simulations: field programs that walk and steer the walker, a
-//! waypoint controller, swimmer steering by light, rollouts of candidate plans (serial on any [`Lockstep`] or
-//! parallel over in-process clones) and a seeded cross-entropy planner. No I/O.
+//! Planning over lockstep simulations: field commands that walk and steer the walker, a
+//! waypoint controller, swimmer steering by light, rollouts of candidate plans (serial
+//! on any [`Lockstep`] or parallel over in-process clones) and a seeded cross-entropy
+//! planner. No I/O.
 //!
 //! [`Lockstep`]: crate::sim::lockstep::Lockstep
 
