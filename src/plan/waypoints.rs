@@ -27,7 +27,7 @@ pub struct WaypointSettings {
     pub turn_periods: u32,
     /// Field periods walked between decisions.
     pub walk_periods: u32,
-    /// Stop after this sim time even if waypoints are left, s.
+    /// No decision after this sim time, even if waypoints are left, s.
     pub time_limit_s: f64,
 }
 
