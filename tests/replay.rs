@@ -130,10 +130,24 @@ fn replay_writes_an_rrd_that_rerun_verifies_and_prints_with_the_expected_entitie
             "no {archetype} chunk on {entity} in rrd print:\n{printed}"
         );
     }
+    // Chunk headers (-vv): the data is indexed by sim_time, and the file carries the
+    // default blueprint (its 3D view and 8 plots).
+    let mut headers = rerun(&dir);
+    headers.args(["rrd", "print", "-vv"]).arg(&rrd);
+    let headers = ok(headers);
     assert!(
-        printed.contains("sim_time"),
-        "no sim_time timeline:\n{printed}"
+        headers.contains("index_name: sim_time"),
+        "no sim_time timeline:\n{headers}"
     );
+    assert!(
+        headers.contains("archetype: ViewportBlueprint"),
+        "no blueprint"
+    );
+    let views = headers
+        .lines()
+        .filter(|l| l.contains("index_name: blueprint") && l.contains("archetype: ViewBlueprint"))
+        .count();
+    assert_eq!(views, 9, "views in the blueprint");
 }
 
 #[test]
@@ -159,7 +173,10 @@ fn the_raw_recording_converts_with_rerun_mcap_convert_and_interprets_ros2_types(
         (format!("/{NS}/pose"), "InstancePoses3D:translations"),
         (format!("/{NS}/applied_field"), "Arrows3D:vectors"),
         ("/tf".to_string(), "Transform3D:translation"),
-        (format!("/{NS}/body_state"), "gelsim_msgs.msg.BodyState:message"),
+        (
+            format!("/{NS}/body_state"),
+            "gelsim_msgs.msg.BodyState:message",
+        ),
     ] {
         assert!(
             printed

@@ -38,7 +38,11 @@ pub fn replay(file: &Path, sink: &Sink) -> Result<(), Box<dyn Error>> {
         summary.entities.len()
     );
     if let Sink::Rrd(out) = sink {
-        println!("wrote {} (open it with `rerun {}`)", out.display(), out.display());
+        println!(
+            "wrote {} (open it with `rerun {}`)",
+            out.display(),
+            out.display()
+        );
     }
     Ok(())
 }

@@ -41,9 +41,9 @@ use crate::ros::node::WORLD_FRAME;
 use crate::scene::Scene;
 use crate::sim::Simulation;
 use crate::sim::schedule::Every;
+pub use sink::MessageSink;
 use std::collections::BTreeMap;
 use std::path::Path;
-pub use sink::MessageSink;
 pub use writer::{FLUSH_EVERY, Qos, RecordError, RecordSummary, Recorder};
 
 /// Recording rates in sim time, Hz.
@@ -223,10 +223,7 @@ impl RobotRecording {
         }
         let o = sim.observe();
         if let Some(field) = o.first_non_finite() {
-            return Err(RecordError::NonFinite {
-                time_s: t,
-                field,
-            });
+            return Err(RecordError::NonFinite { time_s: t, field });
         }
         if state {
             rec.write(

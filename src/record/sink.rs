@@ -11,8 +11,12 @@ pub trait MessageSink {
     /// Declare `topic` carrying `M`, offered with `qos`.
     fn add_topic<M: RosMessage>(&mut self, topic: &str, qos: Qos) -> Result<(), RecordError>;
     /// Write `msg` on `topic` at sim time `time_s`, s.
-    fn write<M: RosMessage>(&mut self, topic: &str, time_s: f64, msg: &M)
-    -> Result<(), RecordError>;
+    fn write<M: RosMessage>(
+        &mut self,
+        topic: &str,
+        time_s: f64,
+        msg: &M,
+    ) -> Result<(), RecordError>;
 }
 
 impl MessageSink for Recorder {
@@ -42,7 +46,8 @@ impl<S: MessageSink> MessageSink for Option<S> {
         time_s: f64,
         msg: &M,
     ) -> Result<(), RecordError> {
-        self.as_mut().map_or(Ok(()), |s| s.write(topic, time_s, msg))
+        self.as_mut()
+            .map_or(Ok(()), |s| s.write(topic, time_s, msg))
     }
 }
 

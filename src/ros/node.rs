@@ -538,7 +538,7 @@ pub fn run(config: &NodeConfig) -> Result<(), Box<dyn Error>> {
                 if let Err(e) = r.sim.step() {
                     // A diverged robot stops the node; the recording is finished, holding
                     // everything up to the last sound state.
-                    if let Some(rec) = rec.take() {
+                    if let Recording::On(rec) = std::mem::replace(&mut rec, Recording::Off) {
                         rec.finish()?;
                     }
                     return Err(format!("robot {}: {e}", r.namespace).into());

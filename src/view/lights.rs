@@ -97,14 +97,13 @@ impl LightTrack {
 mod tests {
     use super::*;
 
+    /// The shipped lit strip, its light `top` on from `start_s` to `stop_s`.
     fn scene_with_light(start_s: f64, stop_s: Option<f64>) -> Scene {
-        let stop = stop_s.map_or(String::new(), |s| format!("\n    stop_s: {s}"));
-        let yaml = format!(
-            "name: t\nrobot:\n  kind: strip\n  length_m: 0.004\n  width_m: 0.001\n  \
-             thickness_m: 0.0001\n  segments: 4\nlights:\n  - name: top\n    direction: \
-             [0, 0, -1]\n    intensity_w_per_m2: 300\n    start_s: {start_s}{stop}\n"
-        );
-        Scene::from_yaml_str(&yaml).expect("test scene loads")
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/launch_configs/strip_lit.yaml");
+        let mut scene = Scene::load(std::path::Path::new(path)).expect("shipped scene loads");
+        scene.lights[0].start_s = start_s;
+        scene.lights[0].stop_s = stop_s;
+        scene
     }
 
     #[test]
@@ -115,7 +114,7 @@ mod tests {
         let on = track.due(1.0);
         assert_eq!(on.len(), 1);
         assert_eq!(on[0].0, "top");
-        assert_eq!(on[0].1.as_ref().map(|l| l.intensity_w_per_m2), Some(300.0));
+        assert_eq!(on[0].1.as_ref().map(|l| l.intensity_w_per_m2), Some(960.0));
         assert!(track.due(2.0).is_empty());
         assert_eq!(track.due(10.0), vec![("top".to_string(), None)]);
         assert!(track.due(20.0).is_empty());

@@ -31,7 +31,9 @@ use crate::record::{MessageSink, Qos, RecordError, topic};
 use crate::ros::cdr::to_cdr;
 use crate::ros::messages::RosMessage;
 use crate::scene::Scene;
-use rerun::blueprint::{Blueprint, ContainerLike, Horizontal, Spatial3DView, TimeSeriesView, Vertical};
+use rerun::blueprint::{
+    Blueprint, ContainerLike, Horizontal, Spatial3DView, TimeSeriesView, Vertical,
+};
 use rerun::{RecordingStream, RecordingStreamBuilder, Scalars, SeriesLines, ViewCoordinates};
 use robot::{Leaf, RobotView};
 use std::collections::{BTreeMap, BTreeSet};
@@ -45,6 +47,9 @@ pub enum ViewError {
     /// The Rerun SDK failed (file, connection, viewer).
     #[error("rerun: {0}")]
     Rerun(#[from] rerun::RecordingStreamError),
+    /// The stream could not be flushed to its sink.
+    #[error("rerun: {0}")]
+    Flush(#[from] rerun::sink::SinkFlushError),
     /// A payload did not decode as the type its topic carries.
     #[error("topic {topic}, message at {time_s} s: {problem}")]
     Decode {
@@ -276,13 +281,11 @@ pub fn recorded_robots(rec: &Recording) -> (Vec<RobotSpec>, Vec<String>) {
         .iter()
         .map(|meta| {
             let namespace = meta.get("namespace").cloned().unwrap_or_default();
-            let scene = rec
-                .robot_scene(&namespace, metas.len())
-                .and_then(|text| {
-                    Scene::from_yaml_str(&String::from_utf8_lossy(text))
-                        .map_err(|e| notes.push(format!("{namespace}: attached scene: {e}")))
-                        .ok()
-                });
+            let scene = rec.robot_scene(&namespace, metas.len()).and_then(|text| {
+                Scene::from_yaml_str(&String::from_utf8_lossy(text))
+                    .map_err(|e| notes.push(format!("{namespace}: attached scene: {e}")))
+                    .ok()
+            });
             RobotSpec { namespace, scene }
         })
         .collect();
@@ -295,10 +298,9 @@ pub fn log_recording(rec: &Recording, stream: RecordingStream) -> Result<ViewSum
     let mut viewer = Viewer::new(stream, robots)?;
     viewer.summary.notes = notes;
     if let Some(why) = &rec.truncated {
-        viewer
-            .summary
-            .notes
-            .push(format!("the file is truncated ({why}): showing what was recorded"));
+        viewer.summary.notes.push(format!(
+            "the file is truncated ({why}): showing what was recorded"
+        ));
     }
     for m in &rec.messages {
         viewer.message(&m.topic, m.log_time_ns as f64 * 1e-9, &m.data)?;

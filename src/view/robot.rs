@@ -198,7 +198,7 @@ impl RobotView {
             &self.world("centroid"),
             &Points3D::new([f32x3(here)]).with_radii([0.0002]),
         )?;
-        if self.poses_seen % self.stride == 0 {
+        if self.poses_seen.is_multiple_of(self.stride) {
             self.trajectory.push(f32x3(here));
             if self.trajectory.len() > 2 * TRAJECTORY_POINTS {
                 self.trajectory = self.trajectory.iter().step_by(2).copied().collect();
@@ -281,7 +281,9 @@ impl RobotView {
             Some(on) => {
                 let length_m = self.scene.as_ref().map_or(0.004, |s| s.robot.scale_m());
                 let norm = on.direction.iter().map(|c| c * c).sum::<f64>().sqrt();
-                let d = on.direction.map(|c| c / norm.max(f64::MIN_POSITIVE) * length_m);
+                let d = on
+                    .direction
+                    .map(|c| c / norm.max(f64::MIN_POSITIVE) * length_m);
                 let here = self.centroid_m.unwrap_or_default();
                 let origin = [0, 1, 2].map(|k| here[k] - d[k]);
                 l.log(
@@ -327,7 +329,7 @@ impl RobotView {
                 &self.world("floor"),
                 &Mesh3D::new(corners)
                     .with_triangle_indices([[0, 1, 2], [0, 2, 3]])
-                    .with_albedo_factor(Color::from_unmultiplied_rgba(150, 120, 90, 200)),
+                    .with_albedo_factor(rerun::Rgba32::from_unmultiplied_rgba(150, 120, 90, 200)),
             )?;
         }
         if !env.obstacles.is_empty() {
