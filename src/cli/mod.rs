@@ -1,9 +1,11 @@
-//! Command-line adapter: `gelsim run`, `gelsim check` and `gelsim node`.
+//! Command-line adapter: `gelsim run`, `gelsim check`, `gelsim node`, `gelsim resim` and
+//! `gelsim serve`.
 
 mod node;
 mod progress;
 mod resim;
 mod run;
+mod serve;
 mod trace;
 
 use clap::{Parser, Subcommand};
@@ -86,6 +88,21 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// Serve a scene in lockstep over iceoryx2 (step, reset, snapshot, restore, state
+    /// under <prefix>/<namespace>/); it advances only when a client asks. Ctrl-C stops it.
+    Serve {
+        /// Scene file (YAML).
+        scene: PathBuf,
+        /// First part of every service name.
+        #[arg(long, default_value = "gelsim")]
+        prefix: String,
+        /// Second part of every service name (default: the scene file stem).
+        #[arg(long)]
+        namespace: Option<String>,
+        /// Snapshots kept by the server (the oldest is dropped beyond this).
+        #[arg(long, default_value_t = 1024)]
+        max_snapshots: usize,
+    },
     /// Validate a scene and print which sub-models will run and why.
     Check {
         /// Scene file (YAML).
@@ -113,6 +130,12 @@ pub fn main() -> ExitCode {
             record.as_deref().map(|p| (p, record_hz)),
         ),
         Command::Check { scene } => run::check(&scene),
+        Command::Serve {
+            scene,
+            prefix,
+            namespace,
+            max_snapshots,
+        } => serve::serve(&scene, &prefix, namespace.as_deref(), max_snapshots),
         Command::Resim { file, scene, out } => {
             resim::resim(&file, scene.as_deref(), out.as_deref())
         }

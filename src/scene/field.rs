@@ -108,6 +108,18 @@ pub struct Rotating {
     basis_v: Option<[f64; 3]>,
 }
 
+/// How a rotation plane is given: by name, or by the directions u and v (a valid field
+/// has exactly one of the two forms).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PlaneAsGiven {
+    /// Named plane.
+    pub plane: Option<Plane>,
+    /// Direction of B at phase 0, dimensionless.
+    pub basis_u: Option<[f64; 3]>,
+    /// Second in-plane direction, dimensionless.
+    pub basis_v: Option<[f64; 3]>,
+}
+
 /// A coordinate plane; u and v are its first and second named axes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -195,6 +207,37 @@ impl Rotating {
     /// The named plane, if the scene gave one rather than two vectors.
     pub fn plane(&self) -> Option<Plane> {
         self.plane
+    }
+
+    /// The plane as given (after loading: the name, or an orthonormal u and v).
+    pub fn plane_as_given(&self) -> PlaneAsGiven {
+        PlaneAsGiven {
+            plane: self.plane,
+            basis_u: self.basis_u,
+            basis_v: self.basis_v,
+        }
+    }
+
+    /// A rotating field from its parts (units as the fields'), checked, like every field,
+    /// by `Command::validate`.
+    pub fn new(
+        amplitude_t: f64,
+        frequency_hz: f64,
+        phase_deg: f64,
+        sense: Sense,
+        offset_t: [f64; 3],
+        plane: PlaneAsGiven,
+    ) -> Self {
+        Rotating {
+            amplitude_t,
+            frequency_hz,
+            phase_deg,
+            sense,
+            offset_t,
+            plane: plane.plane,
+            basis_u: plane.basis_u,
+            basis_v: plane.basis_v,
+        }
     }
 
     fn check(&mut self, c: &mut Checker) {

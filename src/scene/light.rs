@@ -68,6 +68,23 @@ impl Light {
             .unwrap_or(0.0)
     }
 
+    /// The intensity as given: (W/m², mW/cm²); a valid light has exactly one.
+    pub fn intensity_as_given(&self) -> (Option<f64>, Option<f64>) {
+        (self.intensity_w_per_m2, self.intensity_mw_per_cm2)
+    }
+
+    /// This light with its intensity as given in W/m² and in mW/cm² (checked, like every
+    /// field, by `Command::validate`).
+    pub fn with_intensity_as_given(
+        mut self,
+        intensity_w_per_m2: Option<f64>,
+        intensity_mw_per_cm2: Option<f64>,
+    ) -> Self {
+        self.intensity_w_per_m2 = intensity_w_per_m2;
+        self.intensity_mw_per_cm2 = intensity_mw_per_cm2;
+        self
+    }
+
     /// Check and normalise: unit direction, intensity in W/m².
     pub(crate) fn check(&mut self, c: &mut Checker) {
         if self.name.trim().is_empty() {

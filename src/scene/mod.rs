@@ -26,7 +26,9 @@ use serde::{Deserialize, Serialize};
 
 pub use command::Command;
 pub use error::{SceneError, Violation};
-pub use field::{Constant, FieldSpec, Oscillating, Plane, Program, ProgramStep, Rotating, Sense};
+pub use field::{
+    Constant, FieldSpec, Oscillating, Plane, PlaneAsGiven, Program, ProgramStep, Rotating, Sense,
+};
 pub use fluid::{BubbleSpec, CustomMedium, M3_PER_MICROLITRE, MediumSpec};
 pub use initial::Initial;
 pub use light::{Light, Spot, W_PER_M2_PER_MW_PER_CM2};

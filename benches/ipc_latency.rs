@@ -1,0 +1,81 @@
+//! Round-trip latency of one lockstep `step` call: over iceoryx2 (`gelsim serve` in a child
+//! process, `gelsim::ipc::Client`) against the same call on an in-process `LocalSim`.
+//!
+//! `cargo bench --bench ipc_latency` prints, for `Steps(0)` (apply nothing, observe: the
+//! transport and the observation copy) and `Steps(1)` (one mechanics step), the median,
+//! 90th percentile and mean over `ROUNDS` calls after `WARMUP` calls, in µs.
+
+use gelsim::ipc::Client;
+use gelsim::scene::Scene;
+use gelsim::sim::Simulation;
+use gelsim::sim::lockstep::{Advance, LocalSim, Lockstep};
+use gelsim::sim::submodels::Drive;
+use std::path::Path;
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+const SCENE: &str = "launch_configs/strip_lit.yaml";
+const WARMUP: usize = 200;
+const ROUNDS: usize = 2000;
+
+/// Median, 90th percentile and mean of `rounds` timed calls of `call`, µs.
+fn measure(mut call: impl FnMut()) -> (f64, f64, f64) {
+    for _ in 0..WARMUP {
+        call();
+    }
+    let mut us: Vec<f64> = (0..ROUNDS)
+        .map(|_| {
+            let start = Instant::now();
+            call();
+            start.elapsed().as_secs_f64() * 1e6
+        })
+        .collect();
+    us.sort_by(f64::total_cmp);
+    let mean = us.iter().sum::<f64>() / us.len() as f64;
+    (us[us.len() / 2], us[us.len() * 9 / 10], mean)
+}
+
+fn report(what: &str, (median, p90, mean): (f64, f64, f64)) {
+    println!("{what:<34} median {median:>9.1} µs   p90 {p90:>9.1} µs   mean {mean:>9.1} µs");
+}
+
+fn main() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let scene = root.join(SCENE);
+    let prefix = format!("gelsim-bench-{}", std::process::id());
+    let mut server = Command::new(env!("CARGO_BIN_EXE_gelsim"))
+        .arg("serve")
+        .arg(&scene)
+        .args(["--prefix", &prefix, "--namespace", "robot"])
+        .stdout(Stdio::null())
+        .spawn()
+        .expect("start gelsim serve");
+    let mut client =
+        Client::connect(&prefix, "robot", Duration::from_secs(120)).expect("connect to the server");
+    let loaded = Scene::load(&scene).expect("scene");
+    let mut local = LocalSim::new(Simulation::from_scene_for(&loaded, Drive::Commanded).unwrap());
+
+    println!("{SCENE}, {ROUNDS} calls after {WARMUP} warm-up calls");
+    for (label, advance) in [
+        ("Steps(0)", Advance::Steps(0)),
+        ("Steps(1)", Advance::Steps(1)),
+    ] {
+        report(
+            &format!("in-process LocalSim::step {label}"),
+            measure(|| {
+                local.step(&[], advance).unwrap();
+            }),
+        );
+        report(
+            &format!("iceoryx2 Client::step {label}"),
+            measure(|| {
+                client.step(&[], advance).unwrap();
+            }),
+        );
+    }
+    drop(client);
+    let _ = Command::new("kill")
+        .args(["-TERM", &server.id().to_string()])
+        .status();
+    let _ = server.wait();
+}
