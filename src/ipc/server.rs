@@ -357,13 +357,14 @@ fn wire_observation(obs: &Observation) -> WireObservation {
     WireObservation::new(obs).expect("Server::start checked that the robot fits the wire")
 }
 
+/// What `Server::receive` returns.
+type Received<Req, Resp, E> =
+    Result<Option<iceoryx2::active_request::ActiveRequest<ipc::Service, Req, (), Resp, ()>>, E>;
+
 /// Answer the request in `received` (if any) with `handle`, or with the recent reply to
 /// the same call; true if there was a request.
 fn answer<Req, Resp, E>(
-    received: &Result<
-        Option<iceoryx2::active_request::ActiveRequest<ipc::Service, Req, (), Resp, ()>>,
-        E,
-    >,
+    received: &Received<Req, Resp, E>,
     service: &str,
     recent: &mut Recent<Resp>,
     handle: impl FnOnce(&Req) -> Resp,

@@ -237,7 +237,7 @@ impl WireField {
         Ok(w)
     }
 
-    fn to_spec(&self, field: &str) -> Result<FieldSpec, WireError> {
+    fn decode(&self, field: &str) -> Result<FieldSpec, WireError> {
         Ok(match self.kind {
             FIELD_OFF => FieldSpec::Off,
             FIELD_CONSTANT => FieldSpec::Constant(Constant {
@@ -344,9 +344,9 @@ impl WireFieldSpec {
         Ok(w)
     }
 
-    fn to_spec(&self, field: &str) -> Result<FieldSpec, WireError> {
+    fn decode(&self, field: &str) -> Result<FieldSpec, WireError> {
         if self.program == 0 {
-            return self.steps[0].field.to_spec(field);
+            return self.steps[0].field.decode(field);
         }
         let path = format!("{field}.steps");
         let n = count(&format!("{path}.len"), self.n_steps, MAX_PROGRAM_STEPS)?;
@@ -356,7 +356,7 @@ impl WireFieldSpec {
             .map(|(i, s)| {
                 Ok(ProgramStep {
                     duration_s: s.duration_s,
-                    field: s.field.to_spec(&format!("{path}[{i}].field"))?,
+                    field: s.field.decode(&format!("{path}[{i}].field"))?,
                 })
             })
             .collect::<Result<_, WireError>>()?;
@@ -416,7 +416,7 @@ impl WireLight {
         })
     }
 
-    fn to_light(&self, field: &str) -> Result<Light, WireError> {
+    fn decode(&self, field: &str) -> Result<Light, WireError> {
         let spot = option(self.has_spot, ()).map(|()| Spot {
             center_m: self.spot_center_m,
             radius_m: self.spot_radius_m,
@@ -470,13 +470,13 @@ impl WireCommand {
         Ok(w)
     }
 
-    fn to_command(&self, field: &str) -> Result<Command, WireError> {
+    fn decode(&self, field: &str) -> Result<Command, WireError> {
         match self.kind {
             COMMAND_LIGHT => Ok(Command::Light(
-                self.light.to_light(&format!("{field}.light"))?,
+                self.light.decode(&format!("{field}.light"))?,
             )),
             COMMAND_FIELD => Ok(Command::Field(
-                self.field.to_spec(&format!("{field}.field"))?,
+                self.field.decode(&format!("{field}.field"))?,
             )),
             other => Err(wire_error(
                 &format!("{field}.kind"),
@@ -537,7 +537,7 @@ impl StepRequest {
         let commands = self.commands[..n]
             .iter()
             .enumerate()
-            .map(|(i, c)| c.to_command(&format!("commands[{i}]")))
+            .map(|(i, c)| c.decode(&format!("commands[{i}]")))
             .collect::<Result<_, _>>()?;
         let advance = match self.advance {
             ADVANCE_STEPS => Advance::Steps(self.steps),
