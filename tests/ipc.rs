@@ -302,6 +302,32 @@ fn a_client_killed_mid_request_leaves_the_server_serving() {
     );
 }
 
+#[test]
+fn a_server_killed_mid_request_fails_the_call_instead_of_hanging() {
+    let prefix = prefix("killed-mid-call");
+    let server = Served::start("strip_lit.yaml", &prefix);
+    let mut client = connect(&prefix);
+    let pid = server.child.as_ref().unwrap().id();
+    let killer = std::thread::spawn(move || {
+        std::thread::sleep(Duration::from_millis(300));
+        server.kill();
+    });
+    let start = Instant::now();
+    let e = client
+        .step(&[], Advance::Steps(LONG_STEPS))
+        .expect_err("the server was killed during the call");
+    killer.join().unwrap();
+    assert!(
+        matches!(e, IpcError::ServerGone(_)),
+        "{e:?} (server pid {pid})"
+    );
+    assert!(
+        start.elapsed() < Duration::from_secs(10),
+        "{:?}",
+        start.elapsed()
+    );
+}
+
 fn wait_with_output(mut child: Child, limit: Duration) -> (ExitStatus, String, String) {
     let start = Instant::now();
     let status = loop {
