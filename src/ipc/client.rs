@@ -1,7 +1,7 @@
 //! The client: [`Lockstep`] over iceoryx2, one blocking request-reply per call.
 
 use super::IpcError;
-use super::service::{self, End, ServiceNames, Services};
+use super::service::{self, End, RequestResponse, ServiceNames, Services};
 use super::wire::{
     CallId, ObservationReply, ResetRequest, RestoreRequest, STATUS_MALFORMED, STATUS_OK,
     STATUS_REJECTED, SnapshotReply, SnapshotRequest, StepRequest, WireObservation,
@@ -57,13 +57,7 @@ pub struct Client {
 }
 
 fn port<Req: Debug + ZeroCopySend, Resp: Debug + ZeroCopySend>(
-    factory: &iceoryx2::service::port_factory::request_response::PortFactory<
-        ipc::Service,
-        Req,
-        (),
-        Resp,
-        (),
-    >,
+    factory: &RequestResponse<Req, Resp>,
 ) -> Result<Port<Req, Resp>, IpcError> {
     factory
         .client_builder()

@@ -3,7 +3,7 @@
 //! only when asked.
 
 use super::IpcError;
-use super::service::{self, End, ServiceNames, Services};
+use super::service::{self, End, RequestResponse, ServiceNames, Services};
 use super::wire::{
     CallId, Message, ObservationReply, ResetRequest, RestoreRequest, STATUS_FAILED,
     STATUS_MALFORMED, STATUS_OK, STATUS_REJECTED, SnapshotReply, SnapshotRequest, StepRequest,
@@ -14,7 +14,7 @@ use crate::sim::observation::Observation;
 use iceoryx2::node::Node;
 use iceoryx2::port::listener::Listener;
 use iceoryx2::port::notifier::Notifier;
-use iceoryx2::port::publisher::Publisher;
+use iceoryx2::port::publisher::{Publisher, PublisherCreateError};
 use iceoryx2::port::server::Server as RrServer;
 use iceoryx2::prelude::*;
 use iceoryx2::service::port_factory::server::ServerCreateError;
@@ -92,13 +92,7 @@ impl<R: Copy> Recent<R> {
 }
 
 fn port<Req: Debug + ZeroCopySend, Resp: Debug + ZeroCopySend>(
-    factory: &iceoryx2::service::port_factory::request_response::PortFactory<
-        ipc::Service,
-        Req,
-        (),
-        Resp,
-        (),
-    >,
+    factory: &RequestResponse<Req, Resp>,
     names: &ServiceNames,
     service: &str,
 ) -> Result<Port<Req, Resp>, IpcError> {
@@ -108,6 +102,22 @@ fn port<Req: Debug + ZeroCopySend, Resp: Debug + ZeroCopySend>(
         }
         e => IpcError::Setup(format!("server port of {}: {e}", names.of(service))),
     })
+}
+
+fn publisher(
+    services: &Services,
+    names: &ServiceNames,
+) -> Result<Publisher<ipc::Service, WireObservation, ()>, IpcError> {
+    services
+        .state
+        .publisher_builder()
+        .create()
+        .map_err(|e| match e {
+            PublisherCreateError::ExceedsMaxSupportedPublishers => {
+                IpcError::AlreadyServed(names.root().to_string())
+            }
+            e => IpcError::Setup(format!("publisher of {}: {e}", names.of("state"))),
+        })
 }
 
 impl Server {
@@ -142,16 +152,7 @@ impl Server {
             recent_snapshots: Recent(VecDeque::new()),
             robot: Robot {
                 sim,
-                state: services
-                .state
-                .publisher_builder()
-                .create()
-                .map_err(|e| match e {
-                    iceoryx2::port::publisher::PublisherCreateError::ExceedsMaxSupportedPublishers => {
-                        IpcError::AlreadyServed(names.root().to_string())
-                    }
-                    e => IpcError::Setup(format!("publisher of {}: {e}", names.of("state"))),
-                })?,
+                state: publisher(&services, &names)?,
                 snapshots: VecDeque::new(),
                 max_snapshots,
                 next_handle: 1,
@@ -181,19 +182,14 @@ impl Server {
     /// its reply; a bad request gets a reply saying why; either way the server goes on.
     pub fn run(&mut self) -> Result<(), IpcError> {
         let Server { requests, core } = self;
-        let setup = |what: &str| {
-            let what = what.to_string();
-            move |e: &dyn std::fmt::Display| IpcError::Setup(format!("{what}: {e}"))
-        };
+        let failed = |e: &dyn std::fmt::Display| IpcError::Setup(format!("waitset: {e}"));
         let waitset = WaitSetBuilder::new()
             .create::<ipc::Service>()
-            .map_err(|e| setup("waitset")(&e))?;
+            .map_err(|e| failed(&e))?;
         let woken = waitset
             .attach_notification(requests)
-            .map_err(|e| setup("waitset")(&e))?;
-        let tick = waitset
-            .attach_interval(TICK)
-            .map_err(|e| setup("waitset")(&e))?;
+            .map_err(|e| failed(&e))?;
+        let tick = waitset.attach_interval(TICK).map_err(|e| failed(&e))?;
         waitset
             .wait_and_process(|id| {
                 if id.has_event_from(&woken) {
@@ -215,7 +211,7 @@ impl Server {
                 CallbackProgression::Continue
             })
             .map(|_| ())
-            .map_err(|e| setup("waitset")(&e))
+            .map_err(|e| failed(&e))
     }
 }
 

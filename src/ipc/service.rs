@@ -17,7 +17,9 @@ use std::fmt::{Debug, Display};
 /// Clients one server accepts at once.
 pub const MAX_CLIENTS: usize = 16;
 
-type RequestResponse<Req, Resp> = request_response::PortFactory<ipc::Service, Req, (), Resp, ()>;
+/// A request-response service of this adapter.
+pub(super) type RequestResponse<Req, Resp> =
+    request_response::PortFactory<ipc::Service, Req, (), Resp, ()>;
 
 /// Which end opens the services.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
