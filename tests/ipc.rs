@@ -326,6 +326,10 @@ fn a_server_killed_mid_request_fails_the_call_instead_of_hanging() {
         "{:?}",
         start.elapsed()
     );
+    // A server on the same names removes the killed one's shared memory.
+    drop(client);
+    let _next = Served::start("strip_lit.yaml", &prefix);
+    connect(&prefix).step(&[], Advance::Steps(1)).unwrap();
 }
 
 fn wait_with_output(mut child: Child, limit: Duration) -> (ExitStatus, String, String) {
