@@ -2,8 +2,9 @@
 //!
 //! Layering (DESIGN.md §2): `scene` (YAML) → [`model`] (pure physics, no I/O) →
 //! `sim` (stepper, sub-model choice, observations) → planning ([`plan`]) and adapters
-//! (`cli`, `ros`, `record`).
+//! (`cli`, `ros`, `ipc`, `record`, `view`).
 pub mod cli;
+pub mod ipc;
 pub mod model;
 pub mod plan;
 pub mod record;

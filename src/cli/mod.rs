@@ -1,10 +1,11 @@
-//! Command-line adapter: `gelsim run`, `check`, `node`, `resim` and `replay`.
+//! Command-line adapter: `gelsim run`, `check`, `node`, `resim`, `replay` and `serve`.
 
 mod node;
 mod progress;
 mod replay;
 mod resim;
 mod run;
+mod serve;
 mod trace;
 
 use crate::ros::node::RecordTo;
@@ -123,6 +124,20 @@ enum Command {
         /// Start a viewer (`rerun` on PATH) and stream to it (the default).
         #[arg(long, group = "sink")]
         spawn: bool,
+    /// Serve a scene in lockstep over iceoryx2 (step, reset, snapshot, restore, state
+    /// under <prefix>/<namespace>/); it advances only when a client asks. Ctrl-C stops it.
+    Serve {
+        /// Scene file (YAML).
+        scene: PathBuf,
+        /// First part of every service name.
+        #[arg(long, default_value = "gelsim")]
+        prefix: String,
+        /// Second part of every service name (default: the scene file stem).
+        #[arg(long)]
+        namespace: Option<String>,
+        /// Snapshots kept by the server (the oldest is dropped beyond this).
+        #[arg(long, default_value_t = 1024)]
+        max_snapshots: usize,
     },
     /// Validate a scene and print which sub-models will run and why.
     Check {
@@ -164,6 +179,12 @@ pub fn main() -> ExitCode {
             connect,
             spawn: _,
         } => replay::replay(&file, &view::Sink::from_choice(rrd, connect)),
+        Command::Serve {
+            scene,
+            prefix,
+            namespace,
+            max_snapshots,
+        } => serve::serve(&scene, &prefix, namespace.as_deref(), max_snapshots),
         Command::Resim { file, scene, out } => {
             resim::resim(&file, scene.as_deref(), out.as_deref())
         }
