@@ -164,6 +164,8 @@ struct FluidFrame {
 pub struct Stepper {
     tree: BlockTree,
     grad: Vec<Vector6<f64>>,
+    /// Newton direction (translation, world rotation increment) of every piece.
+    direction: Vec<Vector6<f64>>,
 }
 
 impl Stepper {
@@ -173,6 +175,7 @@ impl Stepper {
         Stepper {
             tree: BlockTree::new(body.parents()),
             grad: vec![Vector6::zeros(); n],
+            direction: vec![Vector6::zeros(); n],
         }
     }
 
@@ -199,43 +202,57 @@ impl Stepper {
             regularised: false,
         };
         let mut trial = config.clone();
+        // Whether `self.grad`/`self.tree` already hold the derivatives at `config` (an
+        // accepted full Newton step assembled them while measuring its merit).
+        let mut assembled = None;
         for iteration in 1..=settings.max_iterations {
             stats.iterations = iteration;
-            let merit = self.assemble(body, mech, &frame, &config, loads, dt_s, dynamics, true);
-            let mut direction: Vec<Vector6<f64>> = self.grad.iter().map(|g| -g).collect();
-            stats.regularised |= self.solve_regularised(&mut direction);
+            let merit = match assembled.take() {
+                Some(merit) => merit,
+                None => self.assemble(body, mech, &frame, &config, loads, dt_s, dynamics, true),
+            };
+            stats.regularised |= self.newton_direction();
+            let direction = &self.direction;
             let slope: f64 = self
                 .grad
                 .iter()
-                .zip(&direction)
+                .zip(direction)
                 .map(|(g, p)| g.dot(p))
                 .sum();
-            // Line search. Once the predicted decrease is at rounding level of Φ, take the
-            // full Newton step (Φ differences are no longer informative there).
-            let mut alpha = 1.0;
-            let rounding = -slope <= 1e-13 * (merit.abs() + f64::MIN_POSITIVE);
-            loop {
-                apply(&config, &direction, alpha, &mut trial);
-                if rounding {
-                    break;
-                }
-                let trial_merit =
-                    self.assemble(body, mech, &frame, &trial, loads, dt_s, dynamics, false);
-                if trial_merit <= merit + 1e-4 * alpha * slope || alpha < 1e-10 {
-                    break;
-                }
-                alpha *= 0.5;
-            }
-            std::mem::swap(&mut config, &mut trial);
-            stats.update_norm = direction
+            let full_norm = direction
                 .iter()
                 .zip(&mech.length_m)
                 .map(|(p, len)| {
                     let dx = p.fixed_rows::<3>(0).norm() / len;
                     let dphi = p.fixed_rows::<3>(3).norm();
-                    alpha * dx.max(dphi)
+                    dx.max(dphi)
                 })
                 .fold(0.0, f64::max);
+            // Line search. Once the predicted decrease is at rounding level of Φ, take the
+            // full Newton step (Φ differences are no longer informative there).
+            let mut alpha = 1.0;
+            let rounding = -slope <= 1e-13 * (merit.abs() + f64::MIN_POSITIVE);
+            loop {
+                apply(&config, &self.direction, alpha, &mut trial);
+                if rounding {
+                    break;
+                }
+                // The full step's derivatives serve the next iteration if it is accepted
+                // and does not already meet the tolerance (the matrix is already at hand).
+                let reuse = alpha == 1.0 && full_norm > settings.tolerance;
+                let trial_merit =
+                    self.assemble(body, mech, &frame, &trial, loads, dt_s, dynamics, reuse);
+                if trial_merit <= merit + 1e-4 * alpha * slope || alpha < 1e-10 {
+                    if reuse {
+                        assembled = Some(trial_merit);
+                    }
+                    break;
+                }
+                alpha *= 0.5;
+            }
+            std::mem::swap(&mut config, &mut trial);
+            // α is a power of two, so this equals the scaled norm of α·direction exactly.
+            stats.update_norm = alpha * full_norm;
             if stats.update_norm <= settings.tolerance {
                 stats.converged = true;
                 break;
@@ -467,11 +484,16 @@ impl Stepper {
         merit
     }
 
-    /// Solve H p = rhs in place, shifting the diagonal until H is positive definite.
-    /// Returns whether a shift was needed.
-    fn solve_regularised(&mut self, rhs: &mut [Vector6<f64>]) -> bool {
-        let original: Vec<Vector6<f64>> = rhs.to_vec();
-        if self.tree.solve(rhs).is_ok() {
+    /// Newton direction H p = −∇Φ into `self.direction`, shifting the diagonal until H
+    /// is positive definite. Returns whether a shift was needed.
+    fn newton_direction(&mut self) -> bool {
+        let negate = |direction: &mut [Vector6<f64>], grad: &[Vector6<f64>]| {
+            for (p, g) in direction.iter_mut().zip(grad) {
+                *p = -g;
+            }
+        };
+        negate(&mut self.direction, &self.grad);
+        if self.tree.solve(&mut self.direction).is_ok() {
             return false;
         }
         // Shift scale per DOF kind: the mean diagonal of translations and of rotations.
@@ -486,8 +508,8 @@ impl Stepper {
         loop {
             let shift: [f64; 6] = std::array::from_fn(|k| factor * scale[k].max(f64::MIN_POSITIVE));
             self.tree.add_diagonal(&shift);
-            rhs.copy_from_slice(&original);
-            if self.tree.solve(rhs).is_ok() {
+            negate(&mut self.direction, &self.grad);
+            if self.tree.solve(&mut self.direction).is_ok() {
                 return true;
             }
             factor *= 10.0;

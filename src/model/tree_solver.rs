@@ -5,7 +5,7 @@
 //! Eliminating leaves first (children before parents) gives a block LDLᵀ with no fill-in:
 //! cost linear in the number of bodies for chains (strips) and hub trees (walkers) alike.
 
-use nalgebra::{Cholesky, Matrix6, Vector6};
+use nalgebra::{Matrix6, Vector6};
 
 /// Block-tree matrix: `diag[i]` = H[i][i]; `coupling[i]` = H[i][parent(i)] for non-roots.
 #[derive(Debug, Clone)]
@@ -15,6 +15,11 @@ pub struct BlockTree {
     order: Vec<usize>,
     pub diag: Vec<Matrix6<f64>>,
     pub coupling: Vec<Matrix6<f64>>,
+    /// Factorisation workspace, reused by every solve: the pivot blocks (Schur
+    /// complements), overwritten by their lower Cholesky factors L.
+    factor: Vec<Matrix6<f64>>,
+    /// L⁻¹ · coupling of every non-root (the parent's Schur update is its Gram matrix).
+    reduced: Vec<Matrix6<f64>>,
 }
 
 /// The matrix was not positive definite (a pivot block failed its Cholesky factorisation).
@@ -34,6 +39,8 @@ impl BlockTree {
             order,
             diag: vec![Matrix6::zeros(); n],
             coupling: vec![Matrix6::zeros(); n],
+            factor: vec![Matrix6::zeros(); n],
+            reduced: vec![Matrix6::zeros(); n],
         }
     }
 
@@ -52,33 +59,84 @@ impl BlockTree {
         }
     }
 
-    /// Solve H x = rhs in place of `rhs`. Leaves `self` unchanged.
-    pub fn solve(&self, rhs: &mut [Vector6<f64>]) -> Result<(), NotPositiveDefinite> {
-        let n = self.diag.len();
-        let mut pivot = self.diag.clone();
-        let mut factors: Vec<Option<Cholesky<f64, nalgebra::U6>>> = vec![None; n];
-        // Forward elimination, leaves first.
+    /// Solve H x = rhs in place of `rhs`. Leaves the matrix (`diag`, `coupling`)
+    /// unchanged; allocates nothing.
+    pub fn solve(&mut self, rhs: &mut [Vector6<f64>]) -> Result<(), NotPositiveDefinite> {
+        self.factor.copy_from_slice(&self.diag);
+        // Forward elimination, leaves first: with D_i = L Lᵀ, Y = L⁻¹ B and z = L⁻¹ r,
+        // the parent's pivot loses Bᵀ D_i⁻¹ B = YᵀY and its right-hand side Yᵀz.
         for &i in &self.order {
-            let chol = Cholesky::new(pivot[i]).ok_or(NotPositiveDefinite { node: i })?;
+            let l = cholesky_in_place(&mut self.factor[i]).ok_or(NotPositiveDefinite { node: i })?;
+            forward_substitute(&l, &mut rhs[i]);
             if let Some(p) = self.parent[i] {
-                let b = &self.coupling[i];
-                let dinv_b = chol.solve(b);
-                let dinv_r = chol.solve(&rhs[i]);
-                pivot[p] -= b.transpose() * dinv_b;
-                let update = b.transpose() * dinv_r;
+                let mut y = self.coupling[i];
+                for k in 0..6 {
+                    let mut c: Vector6<f64> = y.column(k).into_owned();
+                    forward_substitute(&l, &mut c);
+                    y.set_column(k, &c);
+                }
+                self.factor[p] -= y.tr_mul(&y);
+                let update = y.tr_mul(&rhs[i]);
                 rhs[p] -= update;
+                self.reduced[i] = y;
             }
-            factors[i] = Some(chol);
         }
-        // Back substitution, roots first.
+        // Back substitution, roots first: x_i = L⁻ᵀ (z_i − Y x_parent).
         for &i in self.order.iter().rev() {
-            let mut r = rhs[i];
             if let Some(p) = self.parent[i] {
-                r -= self.coupling[i] * rhs[p];
+                let update = self.reduced[i] * rhs[p];
+                rhs[i] -= update;
             }
-            rhs[i] = factors[i].as_ref().expect("factored above").solve(&r);
+            backward_substitute(&self.factor[i], &mut rhs[i]);
         }
         Ok(())
+    }
+}
+
+/// Overwrite the lower triangle of the symmetric block `a` with its Cholesky factor L
+/// (A = L Lᵀ, upper triangle zeroed) and return it; `None` if A is not positive definite.
+fn cholesky_in_place(a: &mut Matrix6<f64>) -> Option<Matrix6<f64>> {
+    for j in 0..6 {
+        let mut d = a[(j, j)];
+        for k in 0..j {
+            d -= a[(j, k)] * a[(j, k)];
+        }
+        if d <= 0.0 || d.is_nan() {
+            return None;
+        }
+        let ljj = d.sqrt();
+        a[(j, j)] = ljj;
+        for i in j + 1..6 {
+            let mut s = a[(i, j)];
+            for k in 0..j {
+                s -= a[(i, k)] * a[(j, k)];
+            }
+            a[(i, j)] = s / ljj;
+            a[(j, i)] = 0.0;
+        }
+    }
+    Some(*a)
+}
+
+/// Solve L y = b in place (L lower triangular).
+fn forward_substitute(l: &Matrix6<f64>, b: &mut Vector6<f64>) {
+    for i in 0..6 {
+        let mut s = b[i];
+        for k in 0..i {
+            s -= l[(i, k)] * b[k];
+        }
+        b[i] = s / l[(i, i)];
+    }
+}
+
+/// Solve Lᵀ x = y in place (L lower triangular).
+fn backward_substitute(l: &Matrix6<f64>, y: &mut Vector6<f64>) {
+    for i in (0..6).rev() {
+        let mut s = y[i];
+        for k in i + 1..6 {
+            s -= l[(k, i)] * y[k];
+        }
+        y[i] = s / l[(i, i)];
     }
 }
 
@@ -161,6 +219,10 @@ mod tests {
         let rhs: Vec<Vector6<f64>> = (0..n).map(|_| Vector6::from_fn(|_, _| rnd())).collect();
         let mut x = rhs.clone();
         tree.solve(&mut x).unwrap();
+        // The factorisation workspace is reused: a second solve gives the same answer.
+        let mut again = rhs.clone();
+        tree.solve(&mut again).unwrap();
+        assert_eq!(x, again);
         let flat =
             nalgebra::DVector::from_iterator(6 * n, rhs.iter().flat_map(|v| v.iter().copied()));
         let reference = dense.lu().solve(&flat).unwrap();
