@@ -2,6 +2,7 @@
 //!
 //! Layering (DESIGN.md §2): `scene` (YAML) → [`model`] (pure physics, no I/O) →
 //! `sim` (stepper, sub-model choice, observations) → adapters (`cli`).
+pub mod bench;
 pub mod cli;
 pub mod model;
 pub mod record;

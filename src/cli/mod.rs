@@ -1,5 +1,7 @@
-//! Command-line adapter: `gelsim run`, `gelsim check` and `gelsim node`.
+//! Command-line adapter: `gelsim run`, `gelsim check`, `gelsim node`, `gelsim resim` and
+//! `gelsim bench`.
 
+mod bench;
 mod node;
 mod progress;
 mod resim;
@@ -96,6 +98,28 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// Work–precision report: run the scene over a grid of step sizes, segments and
+    /// chemistry layers, compare each run with a converged reference run, print the
+    /// table and write it as CSV, Markdown and an SVG plot.
+    Bench {
+        /// Scene file (YAML).
+        scene: PathBuf,
+        /// Sim time of every run, s (default: the scene's duration_s).
+        #[arg(long)]
+        duration: Option<f64>,
+        /// Mechanics steps to try, s, comma-separated (default: dt/2, dt, 2 dt, 4 dt).
+        #[arg(long, value_delimiter = ',')]
+        dt: Option<Vec<f64>>,
+        /// Segments per limb or strip, comma-separated (default: n/2, n, 2n).
+        #[arg(long, value_delimiter = ',')]
+        segments: Option<Vec<u32>>,
+        /// Chemistry layers, comma-separated (default: L/4, L/2, L with chemistry).
+        #[arg(long, value_delimiter = ',')]
+        layers: Option<Vec<u32>>,
+        /// Folder for <scene stem>.csv, .md and .svg.
+        #[arg(long, default_value = "benches/reports")]
+        out_dir: PathBuf,
+    },
     /// Validate a scene and print which sub-models will run and why.
     Check {
         /// Scene file (YAML).
@@ -124,6 +148,23 @@ pub fn main() -> ExitCode {
             record.as_deref().map(|p| (p, record_hz)),
         ),
         Command::Check { scene } => run::check(&scene),
+        Command::Bench {
+            scene,
+            duration,
+            dt,
+            segments,
+            layers,
+            out_dir,
+        } => bench::bench(
+            &scene,
+            bench::GridArgs {
+                duration_s: duration,
+                dt_s: dt,
+                segments,
+                layers,
+            },
+            &out_dir,
+        ),
         Command::Resim { file, scene, out } => {
             resim::resim(&file, scene.as_deref(), out.as_deref())
         }

@@ -213,12 +213,7 @@ impl Stepper {
             };
             stats.regularised |= self.newton_direction();
             let direction = &self.direction;
-            let slope: f64 = self
-                .grad
-                .iter()
-                .zip(direction)
-                .map(|(g, p)| g.dot(p))
-                .sum();
+            let slope: f64 = self.grad.iter().zip(direction).map(|(g, p)| g.dot(p)).sum();
             let full_norm = direction
                 .iter()
                 .zip(&mech.length_m)

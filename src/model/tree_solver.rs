@@ -66,7 +66,8 @@ impl BlockTree {
         // Forward elimination, leaves first: with D_i = L Lᵀ, Y = L⁻¹ B and z = L⁻¹ r,
         // the parent's pivot loses Bᵀ D_i⁻¹ B = YᵀY and its right-hand side Yᵀz.
         for &i in &self.order {
-            let l = cholesky_in_place(&mut self.factor[i]).ok_or(NotPositiveDefinite { node: i })?;
+            let l =
+                cholesky_in_place(&mut self.factor[i]).ok_or(NotPositiveDefinite { node: i })?;
             forward_substitute(&l, &mut rhs[i]);
             if let Some(p) = self.parent[i] {
                 let mut y = self.coupling[i];

@@ -1,0 +1,374 @@
+//! Work–precision measurement (DESIGN §6): run one scene over a grid of mechanics steps,
+//! resolutions (segments per limb or strip) and chemistry layers, measure the observables
+//! users read (leg-span amplitude, mean velocity, final pose, limb tips), and compare
+//! each run with a converged reference run of the same scene.
+
+pub mod plot;
+
+use crate::scene::{Robot, Scene};
+use crate::sim::{SimError, Simulation};
+use serde::Serialize;
+use std::time::Instant;
+
+/// Numerical resolution of one run.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Setting {
+    /// Mechanics step, s.
+    pub dt_s: f64,
+    /// Segments per limb (walker) or along the strip.
+    pub segments: u32,
+    /// Chemistry layers through the thickness.
+    pub layers: u32,
+}
+
+/// The grid to measure and the reference to measure it against.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Grid {
+    /// Mechanics steps, s; each a power-of-two fraction of the largest.
+    pub dt_s: Vec<f64>,
+    /// Segments per limb or strip.
+    pub segments: Vec<u32>,
+    /// Chemistry layers (one value when the scene has no chemistry).
+    pub layers: Vec<u32>,
+    /// The converged reference.
+    pub reference: Setting,
+    /// Sim time of every run, s.
+    pub duration_s: f64,
+}
+
+impl Grid {
+    /// The default grid around a scene's own settings: dt/2 … 4 dt, half to twice the
+    /// segments, a quarter to all of the layers; the reference at dt/8, four times the
+    /// segments and twice the layers.
+    pub fn around(scene: &Scene, has_chemistry: bool) -> Self {
+        let dt = scene.solver.dt_s;
+        let n = segments_of(scene);
+        let layers = scene.solver.chemistry_layers;
+        Grid {
+            dt_s: vec![dt / 2.0, dt, 2.0 * dt, 4.0 * dt],
+            segments: vec![(n / 2).max(1), n, 2 * n],
+            layers: if has_chemistry {
+                vec![(layers / 4).max(2), (layers / 2).max(2), layers]
+            } else {
+                vec![layers]
+            },
+            reference: Setting {
+                dt_s: dt / 8.0,
+                segments: 4 * n,
+                layers: if has_chemistry { 2 * layers } else { layers },
+            },
+            duration_s: scene.duration_s,
+        }
+    }
+
+    /// Every setting of the grid, finest step first.
+    pub fn settings(&self) -> Vec<Setting> {
+        let mut out = Vec::new();
+        for &dt_s in &self.dt_s {
+            for &segments in &self.segments {
+                for &layers in &self.layers {
+                    out.push(Setting {
+                        dt_s,
+                        segments,
+                        layers,
+                    });
+                }
+            }
+        }
+        out
+    }
+
+    /// Sample interval of the observables: the largest step, so that every run (and the
+    /// reference) samples at the same sim times, s.
+    pub fn sample_interval_s(&self) -> f64 {
+        self.dt_s.iter().copied().fold(0.0, f64::max)
+    }
+}
+
+/// Segments per limb or strip of `scene`.
+pub fn segments_of(scene: &Scene) -> u32 {
+    match &scene.robot {
+        Robot::Strip(s) => s.segments,
+        Robot::Walker(w) => w.segments_per_limb,
+    }
+}
+
+/// `scene` at `setting`.
+pub fn with_setting(scene: &Scene, setting: &Setting) -> Scene {
+    let mut s = scene.clone();
+    s.solver.dt_s = setting.dt_s;
+    s.solver.chemistry_layers = setting.layers;
+    match &mut s.robot {
+        Robot::Strip(strip) => strip.segments = setting.segments,
+        Robot::Walker(walker) => walker.segments_per_limb = setting.segments,
+    }
+    s
+}
+
+/// Observables of one run: the second half of the run is the measuring window.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Measures {
+    /// Half the peak-to-peak leg span over the window, m.
+    pub leg_span_amplitude_m: f64,
+    /// Mean centroid velocity over the window, m/s.
+    pub mean_velocity_m_per_s: [f64; 3],
+    /// Centroid at the end, m.
+    pub final_centroid_m: [f64; 3],
+    /// Heading at the end, rad.
+    pub final_heading_rad: f64,
+    /// Free-end position of every limb at the end, m.
+    pub final_tips_m: Vec<[f64; 3]>,
+}
+
+/// One timed run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Run {
+    /// Its resolution.
+    pub setting: Setting,
+    /// Rigid pieces of the body.
+    pub pieces: usize,
+    /// Sim time, s.
+    pub sim_time_s: f64,
+    /// Wall time of the stepping (setup and pre-exposure excluded), s.
+    pub wall_s: f64,
+    /// CPU time of the stepping thread, s (equal to wall on an idle core; what one core
+    /// costs when the machine is shared). `None` where the OS gives no thread clock.
+    pub cpu_s: Option<f64>,
+    /// Mean Newton iterations per step.
+    pub newton_per_step: f64,
+    /// What it measured.
+    pub measures: Measures,
+}
+
+impl Run {
+    /// Sim time per second of CPU (or wall, without a thread clock).
+    pub fn real_time_factor(&self) -> f64 {
+        self.sim_time_s / self.cpu_s.unwrap_or(self.wall_s).max(1e-12)
+    }
+}
+
+/// Run `scene` at `setting` for `duration_s`, sampling every `sample_s`.
+pub fn measure(
+    scene: &Scene,
+    setting: &Setting,
+    duration_s: f64,
+    sample_s: f64,
+) -> Result<Run, SimError> {
+    let mut sim = Simulation::from_scene(&with_setting(scene, setting))?;
+    let every = (sample_s / setting.dt_s).round().max(1.0) as u64;
+    let window_start_s = 0.5 * duration_s;
+    let mut span = (f64::INFINITY, f64::NEG_INFINITY);
+    let mut window_start_centroid = None;
+    let mut steps = 0u64;
+    let cpu0 = thread_cpu_s();
+    let wall0 = Instant::now();
+    sim.run_until(duration_s, |sim| {
+        steps += 1;
+        if steps % every != 0 || sim.time_s() + 0.5 * setting.dt_s < window_start_s {
+            return;
+        }
+        let o = sim.observe();
+        window_start_centroid.get_or_insert(o.centroid_m);
+        span = (span.0.min(o.leg_span_m), span.1.max(o.leg_span_m));
+    })?;
+    let wall_s = wall0.elapsed().as_secs_f64();
+    let cpu_s = cpu0.zip(thread_cpu_s()).map(|(a, b)| b - a);
+    let end = sim.observe();
+    let start = window_start_centroid.unwrap_or(end.centroid_m);
+    let window_s = (sim.time_s() - window_start_s).max(f64::MIN_POSITIVE);
+    let health = sim.health();
+    Ok(Run {
+        setting: *setting,
+        pieces: sim.body().segments.len(),
+        sim_time_s: sim.time_s(),
+        wall_s,
+        cpu_s,
+        newton_per_step: health.newton_iterations as f64 / health.steps.max(1) as f64,
+        measures: Measures {
+            leg_span_amplitude_m: 0.5 * (span.1 - span.0).max(0.0),
+            mean_velocity_m_per_s: std::array::from_fn(|k| {
+                (end.centroid_m[k] - start[k]) / window_s
+            }),
+            final_centroid_m: end.centroid_m,
+            final_heading_rad: end.heading_rad,
+            final_tips_m: end.limbs.iter().map(|l| l.tip_m).collect(),
+        },
+    })
+}
+
+/// Errors of one run against the reference. Relative errors are `None` where the
+/// reference value is below what the comparison can resolve (a settled cantilever has no
+/// leg-span amplitude and no speed).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Errors {
+    /// |A − A_ref| / A_ref of the leg-span amplitude.
+    pub leg_span_amplitude: Option<f64>,
+    /// |v − v_ref| / |v_ref| of the mean centroid velocity (speed and direction).
+    pub mean_velocity: Option<f64>,
+    /// Distance of the final centroid from the reference's, m.
+    pub final_centroid_m: f64,
+    /// Difference of the final heading, rad.
+    pub final_heading_rad: f64,
+    /// Largest distance of a final limb tip from the reference's, m.
+    pub final_tip_m: f64,
+}
+
+/// Reference values below these are not resolved: 1 nm of amplitude, 1 nm/s of speed.
+const SMALLEST_AMPLITUDE_M: f64 = 1e-9;
+const SMALLEST_SPEED_M_PER_S: f64 = 1e-9;
+
+impl Errors {
+    /// Compare `run` with `reference`.
+    pub fn of(run: &Measures, reference: &Measures) -> Self {
+        let distance = |a: &[f64; 3], b: &[f64; 3]| {
+            a.iter()
+                .zip(b)
+                .map(|(x, y)| (x - y) * (x - y))
+                .sum::<f64>()
+                .sqrt()
+        };
+        let relative = |value: f64, exact: f64, floor: f64| {
+            (exact.abs() >= floor).then(|| (value / exact.abs()).abs())
+        };
+        let amp = reference.leg_span_amplitude_m;
+        let v_ref = &reference.mean_velocity_m_per_s;
+        let turn = run.final_heading_rad - reference.final_heading_rad;
+        Errors {
+            leg_span_amplitude: relative(run.leg_span_amplitude_m - amp, amp, SMALLEST_AMPLITUDE_M),
+            mean_velocity: relative(
+                distance(&run.mean_velocity_m_per_s, v_ref),
+                distance(v_ref, &[0.0; 3]),
+                SMALLEST_SPEED_M_PER_S,
+            ),
+            final_centroid_m: distance(&run.final_centroid_m, &reference.final_centroid_m),
+            final_heading_rad: turn.sin().atan2(turn.cos()).abs(),
+            final_tip_m: run
+                .final_tips_m
+                .iter()
+                .zip(&reference.final_tips_m)
+                .map(|(a, b)| distance(a, b))
+                .fold(0.0, f64::max),
+        }
+    }
+
+    /// The largest resolved relative error of the two rates users compare (leg-span
+    /// amplitude, mean velocity), or the tip error over `length_m` where neither is
+    /// resolved (a static shape).
+    pub fn headline(&self, length_m: f64) -> f64 {
+        match (self.leg_span_amplitude, self.mean_velocity) {
+            (None, None) => self.final_tip_m / length_m,
+            (a, v) => a.unwrap_or(0.0).max(v.unwrap_or(0.0)),
+        }
+    }
+}
+
+/// A measured grid.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Report {
+    /// Scene name.
+    pub scene: String,
+    /// Characteristic length (strip length, or walker leg span at rest), m.
+    pub length_m: f64,
+    /// The reference run.
+    pub reference: Run,
+    /// Every grid run with its errors, or the setting and why it failed (a coarse step
+    /// may diverge).
+    pub runs: Vec<Result<(Run, Errors), (Setting, String)>>,
+}
+
+/// Measure `grid` for `scene`; `progress` hears each finished run.
+pub fn work_precision(
+    scene: &Scene,
+    grid: &Grid,
+    mut progress: impl FnMut(&Run),
+) -> Result<Report, SimError> {
+    let sample = grid.sample_interval_s();
+    let reference = measure(scene, &grid.reference, grid.duration_s, sample)?;
+    progress(&reference);
+    let mut runs = Vec::new();
+    for setting in grid.settings() {
+        runs.push(match measure(scene, &setting, grid.duration_s, sample) {
+            Ok(run) => {
+                progress(&run);
+                let errors = Errors::of(&run.measures, &reference.measures);
+                Ok((run, errors))
+            }
+            Err(e) => Err((setting, e.to_string())),
+        });
+    }
+    Ok(Report {
+        scene: scene.name.clone(),
+        length_m: scene.robot.scale_m(),
+        reference,
+        runs,
+    })
+}
+
+/// CPU time consumed by the calling thread, s.
+#[cfg(unix)]
+fn thread_cpu_s() -> Option<f64> {
+    let mut t = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: clock_gettime only writes the timespec it is given.
+    let ok = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut t) } == 0;
+    ok.then(|| t.tv_sec as f64 + 1e-9 * t.tv_nsec as f64)
+}
+
+#[cfg(not(unix))]
+fn thread_cpu_s() -> Option<f64> {
+    None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn measures(amplitude_m: f64, velocity: [f64; 3], tip: [f64; 3]) -> Measures {
+        Measures {
+            leg_span_amplitude_m: amplitude_m,
+            mean_velocity_m_per_s: velocity,
+            final_centroid_m: [0.0; 3],
+            final_heading_rad: 3.1,
+            final_tips_m: vec![tip],
+        }
+    }
+
+    #[test]
+    fn errors_are_relative_where_resolved_and_absolute_for_poses() {
+        let reference = measures(2e-4, [1e-3, 0.0, 0.0], [0.01, 0.0, 0.0]);
+        let mut run = measures(2.2e-4, [1e-3, 1e-4, 0.0], [0.01, 0.0, 3e-5]);
+        run.final_heading_rad = -3.1;
+        let e = Errors::of(&run, &reference);
+        assert!((e.leg_span_amplitude.unwrap() - 0.1).abs() < 1e-12);
+        assert!((e.mean_velocity.unwrap() - 0.1).abs() < 1e-12);
+        assert!((e.final_tip_m - 3e-5).abs() < 1e-15);
+        // Headings are compared on the circle: 3.1 and −3.1 rad are 0.083 rad apart.
+        assert!((e.final_heading_rad - (2.0 * std::f64::consts::PI - 6.2)).abs() < 1e-12);
+        assert!((e.headline(0.015) - 0.1).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_static_shape_is_judged_by_its_tips() {
+        let reference = measures(0.0, [0.0; 3], [0.01, 0.0, 0.0]);
+        let run = measures(1e-12, [1e-12; 3], [0.01, 0.0, 1.5e-5]);
+        let e = Errors::of(&run, &reference);
+        assert_eq!((e.leg_span_amplitude, e.mean_velocity), (None, None));
+        assert!((e.headline(0.015) - 1e-3).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_default_grid_samples_where_every_step_lands() {
+        let scene =
+            Scene::from_yaml_str(include_str!("../../launch_configs/swimmer_lit.yaml")).unwrap();
+        let grid = Grid::around(&scene, true);
+        assert_eq!(grid.settings().len(), 4 * 3 * 3);
+        let sample = grid.sample_interval_s();
+        for dt in grid.dt_s.iter().chain([&grid.reference.dt_s]) {
+            let ratio = sample / dt;
+            assert_eq!(ratio, ratio.round(), "dt {dt} does not divide {sample}");
+        }
+        assert!(grid.reference.segments > *grid.segments.iter().max().unwrap());
+    }
+}

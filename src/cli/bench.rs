@@ -1,0 +1,201 @@
+//! `gelsim bench SCENE`: the work–precision report (table on stdout, CSV, Markdown and SVG
+//! plot in the output folder).
+
+use crate::bench::{self, Grid, Report, Run, plot};
+use crate::scene::Scene;
+use crate::sim::Simulation;
+use std::error::Error;
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// Grid overrides from the command line (`None`: the default grid around the scene).
+#[derive(Debug, Default)]
+pub struct GridArgs {
+    /// Sim time of every run, s.
+    pub duration_s: Option<f64>,
+    /// Mechanics steps, s.
+    pub dt_s: Option<Vec<f64>>,
+    /// Segments per limb or strip.
+    pub segments: Option<Vec<u32>>,
+    /// Chemistry layers.
+    pub layers: Option<Vec<u32>>,
+}
+
+/// Measure the grid for `path`, print the table, write `<stem>.csv`, `<stem>.md` and
+/// `<stem>.svg` into `out_dir`.
+pub fn bench(path: &Path, args: GridArgs, out_dir: &Path) -> Result<(), Box<dyn Error>> {
+    let scene = Scene::load(path)?;
+    let has_chemistry = Simulation::from_scene(&scene)?
+        .submodels()
+        .photochemistry
+        .active;
+    let mut grid = Grid::around(&scene, has_chemistry);
+    if let Some(d) = args.duration_s {
+        if !(d.is_finite() && d > 0.0) {
+            return Err(format!("--duration = {d}: must be a positive number of seconds").into());
+        }
+        grid.duration_s = d;
+    }
+    grid.dt_s = args.dt_s.unwrap_or(grid.dt_s);
+    grid.segments = args.segments.unwrap_or(grid.segments);
+    grid.layers = args.layers.unwrap_or(grid.layers);
+    for setting in grid.settings().iter().chain([&grid.reference]) {
+        // Every value must pass the scene's own checks.
+        Scene::from_yaml_str(&serde_norway::to_string(&bench::with_setting(
+            &scene, setting,
+        ))?)?;
+    }
+    eprintln!(
+        "bench \"{}\": {} runs of {} s and a reference at dt {} ms, {} segments, {} layers",
+        scene.name,
+        grid.settings().len(),
+        grid.duration_s,
+        grid.reference.dt_s * 1e3,
+        grid.reference.segments,
+        grid.reference.layers
+    );
+    let report = bench::work_precision(&scene, &grid, |run| {
+        eprintln!(
+            "  dt {:>7.3} ms  {:>3} segments  {:>3} layers: real-time factor {:.1}",
+            run.setting.dt_s * 1e3,
+            run.setting.segments,
+            run.setting.layers,
+            run.real_time_factor()
+        );
+    })?;
+    let markdown = table(&report);
+    print!("{markdown}");
+    std::fs::create_dir_all(out_dir)
+        .map_err(|e| format!("cannot create {}: {e}", out_dir.display()))?;
+    let stem = path
+        .file_stem()
+        .map_or("scene".into(), |s| s.to_string_lossy());
+    let write = |ext: &str, text: &str| {
+        let file = out_dir.join(format!("{stem}.{ext}"));
+        std::fs::write(&file, text).map_err(|e| format!("cannot write {}: {e}", file.display()))
+    };
+    write("md", &markdown)?;
+    write("csv", &csv(&report))?;
+    write("svg", &plot::svg(&report)?)?;
+    Ok(())
+}
+
+fn percent(e: Option<f64>) -> String {
+    e.map_or("n/a".into(), |e| format!("{:.2} %", 100.0 * e))
+}
+
+fn cpu(run: &Run) -> String {
+    run.cpu_s.map_or("n/a".into(), |c| format!("{c:.2}"))
+}
+
+/// The report as a Markdown table with the reference's values above it.
+fn table(report: &Report) -> String {
+    let r = &report.reference;
+    let m = &r.measures;
+    let v = m.mean_velocity_m_per_s;
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "Reference \"{}\": dt {} ms, {} segments, {} layers ({} pieces), {:.3} s: leg-span \
+         amplitude {:.4} mm, mean velocity ({:.4}, {:.4}, {:.4}) mm/s, real-time factor {:.1}.\n",
+        report.scene,
+        r.setting.dt_s * 1e3,
+        r.setting.segments,
+        r.setting.layers,
+        r.pieces,
+        r.sim_time_s,
+        m.leg_span_amplitude_m * 1e3,
+        v[0] * 1e3,
+        v[1] * 1e3,
+        v[2] * 1e3,
+        r.real_time_factor()
+    );
+    out.push_str(
+        "| dt (ms) | segments | layers | pieces | Newton/step | wall (s) | CPU (s) | real-time factor | leg-span amplitude err | mean velocity err | centroid err (mm) | heading err (deg) | tip err (mm) |\n",
+    );
+    out.push_str("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+    for row in &report.runs {
+        match row {
+            Ok((run, e)) => {
+                let _ = writeln!(
+                    out,
+                    "| {} | {} | {} | {} | {:.2} | {:.2} | {} | {:.1} | {} | {} | {:.4} | {:.3} | {:.4} |",
+                    run.setting.dt_s * 1e3,
+                    run.setting.segments,
+                    run.setting.layers,
+                    run.pieces,
+                    run.newton_per_step,
+                    run.wall_s,
+                    cpu(run),
+                    run.real_time_factor(),
+                    percent(e.leg_span_amplitude),
+                    percent(e.mean_velocity),
+                    e.final_centroid_m * 1e3,
+                    e.final_heading_rad.to_degrees(),
+                    e.final_tip_m * 1e3
+                );
+            }
+            Err((s, why)) => {
+                let _ = writeln!(
+                    out,
+                    "| {} | {} | {} | failed: {why} |||||||||",
+                    s.dt_s * 1e3,
+                    s.segments,
+                    s.layers
+                );
+            }
+        }
+    }
+    out
+}
+
+/// The report as CSV, one row per run (the reference first, with empty errors).
+fn csv(report: &Report) -> String {
+    let mut out = String::from(
+        "role,dt_s,segments,layers,pieces,newton_per_step,wall_s,cpu_s,real_time_factor,\
+         leg_span_amplitude_m,mean_speed_m_per_s,leg_span_amplitude_rel_err,\
+         mean_velocity_rel_err,centroid_err_m,heading_err_rad,tip_err_m,failure\n",
+    );
+    let opt = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:e}"));
+    let mut row = |role: &str, run: &Run, e: Option<&bench::Errors>| {
+        let v = run.measures.mean_velocity_m_per_s;
+        let _ = writeln!(
+            out,
+            "{role},{},{},{},{},{},{},{},{},{:e},{:e},{},{},{},{},{},",
+            run.setting.dt_s,
+            run.setting.segments,
+            run.setting.layers,
+            run.pieces,
+            run.newton_per_step,
+            run.wall_s,
+            opt(run.cpu_s),
+            run.real_time_factor(),
+            run.measures.leg_span_amplitude_m,
+            (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt(),
+            opt(e.and_then(|e| e.leg_span_amplitude)),
+            opt(e.and_then(|e| e.mean_velocity)),
+            opt(e.map(|e| e.final_centroid_m)),
+            opt(e.map(|e| e.final_heading_rad)),
+            opt(e.map(|e| e.final_tip_m)),
+        );
+    };
+    row("reference", &report.reference, None);
+    let mut failures = Vec::new();
+    for r in &report.runs {
+        match r {
+            Ok((run, e)) => row("grid", run, Some(e)),
+            Err(f) => failures.push(f),
+        }
+    }
+    for (s, why) in failures {
+        let _ = writeln!(
+            out,
+            "grid,{},{},{},,,,,,,,,,,,,\"{}\"",
+            s.dt_s,
+            s.segments,
+            s.layers,
+            why.replace('"', "'")
+        );
+    }
+    out
+}
