@@ -168,3 +168,46 @@ fn every_shipped_scene_runs_with_the_submodels_it_needs() {
         }
     }
 }
+
+#[test]
+fn bench_compares_each_run_with_the_reference_and_writes_the_report() {
+    let dir = std::env::temp_dir().join(format!("gelsim-cli-bench-{}", std::process::id()));
+    // The cantilever's reference is dt/8 = 0.125 ms at 4 × 20 segments: a grid point at
+    // that very setting must reproduce it exactly, a coarse one must not.
+    let result = gelsim()
+        .args([
+            "bench",
+            "launch_configs/cantilever_elastica.yaml",
+            "--duration",
+            "0.02",
+            "--dt",
+            "0.000125",
+            "--segments",
+            "5,80",
+            "--out-dir",
+        ])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&result.stdout);
+    assert!(
+        result.status.success(),
+        "{stdout}\n{}",
+        String::from_utf8_lossy(&result.stderr)
+    );
+    assert!(stdout.contains("| dt (ms) | segments |"), "{stdout}");
+    let csv = std::fs::read_to_string(dir.join("cantilever_elastica.csv")).unwrap();
+    let rows: Vec<Vec<&str>> = csv.lines().map(|l| l.split(',').collect()).collect();
+    let column = |name: &str| rows[0].iter().position(|h| *h == name).unwrap();
+    let (role, segments, tip) = (column("role"), column("segments"), column("tip_err_m"));
+    assert_eq!(rows.len(), 4, "{csv}");
+    assert_eq!((rows[1][role], rows[1][segments]), ("reference", "80"));
+    assert_eq!(rows[1][tip], "", "the reference has no error");
+    let tip_err = |row: &[&str]| row[tip].parse::<f64>().unwrap();
+    assert_eq!((rows[2][segments], tip_err(&rows[2]) > 1e-9), ("5", true));
+    assert_eq!((rows[3][segments], tip_err(&rows[3])), ("80", 0.0));
+    let svg = std::fs::read_to_string(dir.join("cantilever_elastica.svg")).unwrap();
+    assert!(svg.starts_with("<svg") && svg.matches("<circle").count() >= 2);
+    assert!(dir.join("cantilever_elastica.md").exists());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
