@@ -164,7 +164,7 @@ pub fn measure(
     let wall0 = Instant::now();
     sim.run_until(duration_s, |sim| {
         steps += 1;
-        if steps % every != 0 || sim.time_s() + 0.5 * setting.dt_s < window_start_s {
+        if !steps.is_multiple_of(every) || sim.time_s() + 0.5 * setting.dt_s < window_start_s {
             return;
         }
         let o = sim.observe();
@@ -313,7 +313,7 @@ fn thread_cpu_s() -> Option<f64> {
     };
     // SAFETY: clock_gettime only writes the timespec it is given.
     let ok = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut t) } == 0;
-    ok.then(|| t.tv_sec as f64 + 1e-9 * t.tv_nsec as f64)
+    ok.then_some(t.tv_sec as f64 + 1e-9 * t.tv_nsec as f64)
 }
 
 #[cfg(not(unix))]
