@@ -1,5 +1,7 @@
-//! Command-line adapter: `gelsim run`, `check`, `node`, `resim`, `replay` and `serve`.
+//! Command-line adapter: `gelsim run`, `check`, `node`, `resim`, `replay`, `serve` and
+//! `bench`.
 
+mod bench;
 mod node;
 mod progress;
 mod replay;
@@ -124,6 +126,7 @@ enum Command {
         /// Start a viewer (`rerun` on PATH) and stream to it (the default).
         #[arg(long, group = "sink")]
         spawn: bool,
+    },
     /// Serve a scene in lockstep over iceoryx2 (step, reset, snapshot, restore, state
     /// under <prefix>/<namespace>/); it advances only when a client asks. Ctrl-C stops it.
     Serve {
@@ -138,6 +141,28 @@ enum Command {
         /// Snapshots kept by the server (the oldest is dropped beyond this).
         #[arg(long, default_value_t = 1024)]
         max_snapshots: usize,
+    },
+    /// Work–precision report: run the scene over a grid of step sizes, segments and
+    /// chemistry layers, compare each run with a converged reference run, print the
+    /// table and write it as CSV, Markdown and an SVG plot.
+    Bench {
+        /// Scene file (YAML).
+        scene: PathBuf,
+        /// Sim time of every run, s (default: the scene's duration_s).
+        #[arg(long)]
+        duration: Option<f64>,
+        /// Mechanics steps to try, s, comma-separated (default: dt/2, dt, 2 dt, 4 dt).
+        #[arg(long, value_delimiter = ',')]
+        dt: Option<Vec<f64>>,
+        /// Segments per limb or strip, comma-separated (default: n/2, n, 2n).
+        #[arg(long, value_delimiter = ',')]
+        segments: Option<Vec<u32>>,
+        /// Chemistry layers, comma-separated (default: L/4, L/2, L with chemistry).
+        #[arg(long, value_delimiter = ',')]
+        layers: Option<Vec<u32>>,
+        /// Folder for <scene stem>.csv, .md and .svg.
+        #[arg(long, default_value = "benches/reports")]
+        out_dir: PathBuf,
     },
     /// Validate a scene and print which sub-models will run and why.
     Check {
@@ -185,6 +210,23 @@ pub fn main() -> ExitCode {
             namespace,
             max_snapshots,
         } => serve::serve(&scene, &prefix, namespace.as_deref(), max_snapshots),
+        Command::Bench {
+            scene,
+            duration,
+            dt,
+            segments,
+            layers,
+            out_dir,
+        } => bench::bench(
+            &scene,
+            bench::GridArgs {
+                duration_s: duration,
+                dt_s: dt,
+                segments,
+                layers,
+            },
+            &out_dir,
+        ),
         Command::Resim { file, scene, out } => {
             resim::resim(&file, scene.as_deref(), out.as_deref())
         }

@@ -279,9 +279,15 @@ impl Stepper {
             regularised: false,
         };
         let mut trial = config.clone();
+        // Whether `self.grad`/`self.tree` already hold the derivatives at `config` (an
+        // accepted full Newton step assembled them while measuring its merit).
+        let mut assembled = None;
         for iteration in 1..=settings.max_iterations {
             stats.iterations = iteration;
-            let merit = self.assemble(body, mech, &frame, &config, loads, dt_s, dynamics, true);
+            let merit = match assembled.take() {
+                Some(merit) => merit,
+                None => self.assemble(body, mech, &frame, &config, loads, dt_s, dynamics, true),
+            };
             stats.residual = self.grad.iter().map(|g| g.amax()).fold(0.0, f64::max);
             if !(merit.is_finite() && stats.residual.is_finite()) {
                 // Φ or its gradient overflowed: no Newton step is defined. Keep the last
@@ -300,6 +306,15 @@ impl Stepper {
                 .zip(&direction)
                 .map(|(g, p)| g.dot(p))
                 .sum();
+            let full_norm = direction
+                .iter()
+                .zip(&mech.length_m)
+                .map(|(p, len)| {
+                    let dx = p.fixed_rows::<3>(0).norm() / len;
+                    let dphi = p.fixed_rows::<3>(3).norm();
+                    dx.max(dphi)
+                })
+                .fold(0.0, f64::max);
             // Line search. Once the predicted decrease is at rounding level of Φ, take the
             // full Newton step (Φ differences are no longer informative there).
             let mut alpha = 1.0;
@@ -309,23 +324,22 @@ impl Stepper {
                 if rounding {
                     break;
                 }
+                // The full step's derivatives serve the next iteration if it is accepted
+                // and does not already meet the tolerance (the matrix is then at hand).
+                let reuse = alpha == 1.0 && full_norm > settings.tolerance;
                 let trial_merit =
-                    self.assemble(body, mech, &frame, &trial, loads, dt_s, dynamics, false);
+                    self.assemble(body, mech, &frame, &trial, loads, dt_s, dynamics, reuse);
                 if trial_merit <= merit + 1e-4 * alpha * slope || alpha < 1e-10 {
+                    if reuse {
+                        assembled = Some(trial_merit);
+                    }
                     break;
                 }
                 alpha *= 0.5;
             }
             std::mem::swap(&mut config, &mut trial);
-            stats.update_norm = direction
-                .iter()
-                .zip(&mech.length_m)
-                .map(|(p, len)| {
-                    let dx = p.fixed_rows::<3>(0).norm() / len;
-                    let dphi = p.fixed_rows::<3>(3).norm();
-                    alpha * dx.max(dphi)
-                })
-                .fold(0.0, f64::max);
+            // α is a power of two, so this equals the scaled norm of α·direction exactly.
+            stats.update_norm = alpha * full_norm;
             if stats.update_norm <= settings.tolerance {
                 stats.converged = true;
                 break;
