@@ -8,6 +8,9 @@
 //! model's scheme, does not blow up from large steps or strong loads within the scene
 //! ranges: see tests/stability.rs.)
 
+#[path = "common/process.rs"]
+mod process;
+
 use gelsim::record::read::Recording;
 use gelsim::ros::cdr::from_cdr;
 use gelsim::ros::messages::{
@@ -36,9 +39,7 @@ fn overflowing_walker() -> String {
 }
 
 fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("gelsim-guard-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    process::scratch("guard", name)
 }
 
 #[test]

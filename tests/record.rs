@@ -8,11 +8,16 @@ mod process;
 #[path = "common/python_env.rs"]
 mod python_env;
 
+use process::gelsim;
 use serde_json::Value;
 use std::fs::File;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
+
+fn scratch(name: &str) -> PathBuf {
+    process::scratch("record", name)
+}
 
 /// Verified on PyPI (Dec 2026): mcap 1.6.0, mcap-ros2-support 0.6.0, rosbags 0.11.9.
 const READERS: &[&str] = &["mcap==1.6.0", "mcap-ros2-support==0.6.0", "rosbags==0.11.9"];
@@ -25,12 +30,6 @@ const DARK_WALKER: &str = "launch_configs/walker_floor_dark.yaml";
 const STATE_HZ: f64 = 50.0;
 /// Last 8 bytes of a finished MCAP file (the end magic after the footer).
 const MCAP_MAGIC: &[u8] = b"\x89MCAP0\r\n";
-
-fn gelsim() -> Command {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_gelsim"));
-    c.current_dir(env!("CARGO_MANIFEST_DIR"));
-    c
-}
 
 /// `gelsim node <DARK_WALKER>` run from `cwd` on this test run's DDS domain (220–229:
 /// apart from tests/ros_node.rs's 1–90 and the peer self-test's 100–219), stderr to
@@ -203,12 +202,6 @@ fn assert_keeps_flushed(python: &Path, file: &Path, flushed: &Path) {
         );
     }
     assert!(after["last_log_time_ns"].as_u64() >= before["last_log_time_ns"].as_u64());
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("gelsim-record-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
 }
 
 /// The reader script's JSON report on `file` (extra args: `--partial`).

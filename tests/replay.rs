@@ -3,38 +3,27 @@
 //! with the expected entities; the raw recording converts with `rerun mcap convert`, the
 //! standard ROS 2 types interpreted (pose, magnetic field, tf).
 
+#[path = "common/process.rs"]
+mod process;
+
+use process::{gelsim, text};
+
 #[path = "common/python_env.rs"]
 mod python_env;
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Command;
 use std::sync::OnceLock;
+
+fn scratch(name: &str) -> PathBuf {
+    process::scratch("replay", name)
+}
 
 /// The Rerun CLI of the same version as the `rerun` crate in Cargo.toml (an .rrd is read
 /// by the viewer of its own version).
 const RERUN_SDK: &str = "rerun-sdk==0.36.3";
 const WALKER: &str = "launch_configs/walker_floor_lit.yaml";
 const NS: &str = "walker_floor_lit";
-
-fn gelsim() -> Command {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_gelsim"));
-    c.current_dir(env!("CARGO_MANIFEST_DIR"));
-    c
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("gelsim-replay-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn text(out: &Output) -> String {
-    format!(
-        "{}\n{}",
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    )
-}
 
 /// A 2 s recording of the lit walker, made once per test binary.
 fn walker_recording() -> &'static Path {

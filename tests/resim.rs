@@ -4,6 +4,11 @@
 //! report the first mismatch; a file that is not a gelsim recording gets a clear error;
 //! the shipped sample recordings in `recordings/` still re-simulate.
 
+#[path = "common/process.rs"]
+mod process;
+
+use process::{gelsim, text};
+
 use gelsim::record::read::Recording;
 use gelsim::record::resim::resim;
 use gelsim::record::{Rates, Recorder, RobotRecording};
@@ -18,29 +23,12 @@ use gelsim::sim::submodels::Drive;
 use std::borrow::Cow;
 use std::io::BufWriter;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-const WALKER: &str = "launch_configs/walker_floor_lit.yaml";
-
-fn gelsim() -> Command {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_gelsim"));
-    c.current_dir(env!("CARGO_MANIFEST_DIR"));
-    c
-}
 
 fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("gelsim-resim-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    process::scratch("resim", name)
 }
 
-fn text(out: &Output) -> String {
-    format!(
-        "{}\n{}",
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    )
-}
+const WALKER: &str = "launch_configs/walker_floor_lit.yaml";
 
 fn record_walker(dir: &Path, seconds: &str) -> PathBuf {
     let file = dir.join("walker.mcap");

@@ -2,6 +2,9 @@
 //! without gelsim's node: the message types serialise exactly as ROS 2 does, and the
 //! peer CLI exchanges every topic with a stand-in node (tests/ros_peer/loopback_node.py)
 //! over Cyclone DDS on the loopback interface.
+
+#[path = "common/process.rs"]
+mod process;
 #[path = "common/python_env.rs"]
 mod python_env;
 
@@ -10,6 +13,10 @@ use std::process::{Child, Command};
 use std::time::{Duration, Instant};
 
 use serde_json::Value;
+
+fn scratch(name: &str) -> PathBuf {
+    process::scratch("ros-peer", name)
+}
 
 const CYCLONEDDS: &str = "cyclonedds==11.0.1";
 const ROSBAGS: &str = "rosbags==0.11.9";
@@ -35,12 +42,6 @@ fn python(requirements: &[&str]) -> PathBuf {
 /// most likely), offset per test. Domain ids above 232 have no port mapping.
 fn domain(offset: u32) -> u32 {
     100 + (std::process::id() * 3 + offset) % 120
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("gelsim-ros-peer-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
 }
 
 fn wait(mut child: Child, what: &str, limit: Duration) {

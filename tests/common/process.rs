@@ -1,7 +1,34 @@
-//! Child processes of the tests: waiting for one with a time limit.
+//! Child processes of the tests: the gelsim binary, scratch folders, output, and waiting
+//! with a time limit.
+// Each test binary uses only some of these.
+#![allow(dead_code)]
 
-use std::process::{Child, ExitStatus};
+use std::path::PathBuf;
+use std::process::{Child, Command, ExitStatus, Output};
 use std::time::{Duration, Instant};
+
+/// The gelsim binary, run in the repository root (shipped scene paths resolve).
+pub fn gelsim() -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_gelsim"));
+    c.current_dir(env!("CARGO_MANIFEST_DIR"));
+    c
+}
+
+/// A scratch folder `<tmp>/gelsim-<suite>-<pid>-<name>`, created.
+pub fn scratch(suite: &str, name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("gelsim-{suite}-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// stdout, then stderr, of a finished command.
+pub fn text(out: &Output) -> String {
+    format!(
+        "{}\n{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    )
+}
 
 /// Wait for `child` to exit; kill it and panic, naming `what`, after `limit`.
 pub fn finish(mut child: Child, what: &str, limit: Duration) -> ExitStatus {
