@@ -139,13 +139,5 @@ fn plot(path: &std::path::Path, steered: &[Sample], fixed: &[Sample]) {
             .label(label)
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour));
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperLeft)
-        .border_style(BLACK)
-        .background_style(WHITE)
-        .draw()
-        .unwrap();
-    root.present().unwrap();
-    println!("wrote {}", path.display());
+    common::finish_plot(chart, &root, path);
 }

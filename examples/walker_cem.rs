@@ -192,15 +192,7 @@ fn plot_path(path: &std::path::Path, xy: &[(f64, f64)], goal_m: [f64; 2]) {
         .unwrap()
         .label("goal")
         .legend(|(x, y)| Cross::new((x + 10, y), 5, RED));
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperLeft)
-        .border_style(BLACK)
-        .background_style(WHITE)
-        .draw()
-        .unwrap();
-    root.present().unwrap();
-    println!("wrote {}", path.display());
+    common::finish_plot(chart, &root, path);
 }
 
 /// Rollouts per second against worker threads.

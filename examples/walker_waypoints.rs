@@ -122,13 +122,5 @@ fn plot(path: &std::path::Path, start_m: [f64; 2], samples: &[Sample], s: &Waypo
         .unwrap()
         .label("waypoint reach circle")
         .legend(|(x, y)| Circle::new((x + 10, y), 5, RED));
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperLeft)
-        .border_style(BLACK)
-        .background_style(WHITE)
-        .draw()
-        .unwrap();
-    root.present().unwrap();
-    println!("wrote {}", path.display());
+    common::finish_plot(chart, &root, path);
 }

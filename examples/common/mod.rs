@@ -3,6 +3,9 @@
 use gelsim::scene::Scene;
 use gelsim::sim::Simulation;
 use gelsim::sim::submodels::Drive;
+use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
+use plotters::prelude::*;
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
@@ -33,5 +36,27 @@ pub fn write_csv(path: &Path, header: &str, rows: impl IntoIterator<Item = Strin
         writeln!(f, "{row}").unwrap();
     }
     f.flush().unwrap();
+    println!("wrote {}", path.display());
+}
+
+/// A plot's x–y chart, m or mm on both axes.
+pub type Chart<'a, 'b> =
+    ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// Draw the chart's legend (upper left), write the SVG to `path` and say so.
+pub fn finish_plot<'a, 'b: 'a>(
+    mut chart: Chart<'a, 'b>,
+    root: &DrawingArea<SVGBackend<'b>, Shift>,
+    path: &Path,
+) {
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperLeft)
+        .border_style(BLACK)
+        .background_style(WHITE)
+        .draw()
+        .unwrap();
+    drop(chart);
+    root.present().unwrap();
     println!("wrote {}", path.display());
 }
