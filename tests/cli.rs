@@ -1,11 +1,11 @@
 //! The `gelsim` binary as a user runs it.
 
-use std::path::Path;
-use std::process::Command;
+#[path = "common/process.rs"]
+mod process;
 
-fn gelsim() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_gelsim"))
-}
+use process::gelsim;
+
+use std::path::Path;
 
 #[test]
 fn run_writes_a_summary_for_a_shipped_scene() {

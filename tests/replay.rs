@@ -62,31 +62,34 @@ fn ok(mut c: Command) -> String {
     text(&out)
 }
 
+/// `rerun <args> <file>` (it must succeed): its output.
+fn rerun_on(dir: &Path, args: &[&str], file: &Path) -> String {
+    let mut c = rerun(dir);
+    c.args(args).arg(file);
+    ok(c)
+}
+
+/// `gelsim replay <mcap> --rrd <rrd>` (it must succeed): its output.
+fn replay_into(mcap: &Path, rrd: &Path) -> String {
+    let mut c = gelsim();
+    c.arg("replay").arg(mcap).arg("--rrd").arg(rrd);
+    ok(c)
+}
+
 #[test]
 fn replay_writes_an_rrd_that_rerun_verifies_and_prints_with_the_expected_entities() {
     let dir = scratch("rrd");
     let rrd = dir.join("walker.rrd");
-    let out = gelsim()
-        .arg("replay")
-        .arg(walker_recording())
-        .arg("--rrd")
-        .arg(&rrd)
-        .output()
-        .unwrap();
-    let said = text(&out);
-    assert!(out.status.success(), "{said}");
+    let said = replay_into(walker_recording(), &rrd);
     // 2 s at 50 Hz and 10 Hz, both from t = 0.
     assert!(said.contains("101 state and 21 body frames"), "{said}");
+    // Not just a header: ~120 frames of ~20 entities, each a chunk of ≥ 600 B in `rrd print`.
     assert!(rrd.metadata().unwrap().len() > 10_000);
 
-    let mut verify = rerun(&dir);
-    verify.args(["rrd", "verify"]).arg(&rrd);
-    let verified = ok(verify);
+    let verified = rerun_on(&dir, &["rrd", "verify"], &rrd);
     assert!(verified.contains("verified without error"), "{verified}");
 
-    let mut print = rerun(&dir);
-    print.args(["rrd", "print", "--verbose"]).arg(&rrd);
-    let printed = ok(print);
+    let printed = rerun_on(&dir, &["rrd", "print", "--verbose"], &rrd);
     let world = |leaf: &str| format!("/world/{NS}/{leaf}");
     let plot = |group: &str, leaf: &str| format!("/plots/{group}/{NS}/{leaf}");
     let expected = [
@@ -121,9 +124,7 @@ fn replay_writes_an_rrd_that_rerun_verifies_and_prints_with_the_expected_entitie
     }
     // Chunk headers (-vv): the data is indexed by sim_time, and the file carries the
     // default blueprint (its 3D view and 8 plots).
-    let mut headers = rerun(&dir);
-    headers.args(["rrd", "print", "-vv"]).arg(&rrd);
-    let headers = ok(headers);
+    let headers = rerun_on(&dir, &["rrd", "print", "-vv"], &rrd);
     assert!(
         headers.contains("index_name: sim_time"),
         "no sim_time timeline:\n{headers}"
@@ -151,13 +152,9 @@ fn the_raw_recording_converts_with_rerun_mcap_convert_and_interprets_ros2_types(
         .arg(&rrd);
     ok(convert);
 
-    let mut verify = rerun(&dir);
-    verify.args(["rrd", "verify"]).arg(&rrd);
-    ok(verify);
+    rerun_on(&dir, &["rrd", "verify"], &rrd);
 
-    let mut print = rerun(&dir);
-    print.args(["rrd", "print"]).arg(&rrd);
-    let printed = ok(print);
+    let printed = rerun_on(&dir, &["rrd", "print"], &rrd);
     for (entity, column) in [
         (format!("/{NS}/pose"), "InstancePoses3D:translations"),
         (format!("/{NS}/applied_field"), "Arrows3D:vectors"),
@@ -208,22 +205,11 @@ fn the_shipped_sample_recordings_replay_into_rrds_that_rerun_verifies() {
         ("swimmer_lit", "swimmer_lit", "10.000"),
     ] {
         let rrd = dir.join(format!("{sample}.rrd"));
-        let out = gelsim()
-            .arg("replay")
-            .arg(format!("recordings/{sample}.mcap"))
-            .arg("--rrd")
-            .arg(&rrd)
-            .output()
-            .unwrap();
-        let said = text(&out);
-        assert!(out.status.success(), "{said}");
+        let mcap = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("recordings/{sample}.mcap"));
+        let said = replay_into(&mcap, &rrd);
         assert!(said.contains(&format!("{seconds} s of sim time")), "{said}");
-        let mut verify = rerun(&dir);
-        verify.args(["rrd", "verify"]).arg(&rrd);
-        ok(verify);
-        let mut print = rerun(&dir);
-        print.args(["rrd", "print"]).arg(&rrd);
-        let printed = ok(print);
+        rerun_on(&dir, &["rrd", "verify"], &rrd);
+        let printed = rerun_on(&dir, &["rrd", "print"], &rrd);
         assert!(
             printed.contains(&format!("/world/{ns}/body")),
             "no body of {ns} in {sample}.rrd:\n{printed}"
@@ -255,19 +241,8 @@ fn run_rerun_streams_live_what_replay_shows_of_the_same_run() {
         .unwrap();
     assert!(out.status.success(), "{}", text(&out));
     let replayed = dir.join("replayed.rrd");
-    let out = gelsim()
-        .arg("replay")
-        .arg(&mcap)
-        .arg("--rrd")
-        .arg(&replayed)
-        .output()
-        .unwrap();
-    assert!(out.status.success(), "{}", text(&out));
-    let print = |rrd: &Path| {
-        let mut c = rerun(&dir);
-        c.args(["rrd", "print"]).arg(rrd);
-        ok(c)
-    };
+    replay_into(&mcap, &replayed);
+    let print = |rrd: &Path| rerun_on(&dir, &["rrd", "print"], rrd);
     let (live_entities, replayed_entities) = (entities(&print(&live)), entities(&print(&replayed)));
     assert!(
         live_entities.contains(&format!("/world/{NS}/body")),

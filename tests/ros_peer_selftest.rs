@@ -44,20 +44,10 @@ fn domain(offset: u32) -> u32 {
     100 + (std::process::id() * 3 + offset) % 120
 }
 
-fn wait(mut child: Child, what: &str, limit: Duration) {
-    let started = Instant::now();
-    loop {
-        if let Some(status) = child.try_wait().unwrap() {
-            assert!(status.success(), "{what} failed: {status}");
-            return;
-        }
-        if started.elapsed() > limit {
-            let _ = child.kill();
-            let _ = child.wait();
-            panic!("{what} did not finish in {limit:?}");
-        }
-        std::thread::sleep(Duration::from_millis(50));
-    }
+/// Wait for `child` (at most `limit`) and require success.
+fn wait(child: Child, what: &str, limit: Duration) {
+    let status = process::finish(child, what, limit);
+    assert!(status.success(), "{what} failed: {status}");
 }
 
 fn read_json(path: &Path) -> Value {
