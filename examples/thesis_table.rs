@@ -1,11 +1,14 @@
 //! Measured walker speeds and swimmer displacements beside the thesis's figures, as the
-//! Markdown table in the README.
+//! Markdown table in the README; then the lit walker's speed over the same field grid at
+//! three magnetizations, which shows what the `sp1_walker` calibration trades (a walker
+//! that lifts its feet walks at the thesis's speeds but flips over at low frequency).
 //!
 //! `cargo run --release --example thesis_table` (about a minute on two cores). Every row
 //! runs a shipped scene from `launch_configs/`, edited only where the row says.
 
 use gelsim::scene::Scene;
 use gelsim::sim::Simulation;
+use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use std::thread;
 
 /// Start-up transient skipped before measuring a walker, s.
@@ -29,14 +32,47 @@ fn scene(name: &str, edits: &[(&str, String)]) -> Scene {
     Scene::from_yaml_str(&text).unwrap()
 }
 
-/// Mean centroid velocity over the window after the transient, m/s.
-fn walker_velocity(scene: &Scene) -> [f64; 3] {
+/// What a walker does over the window after the transient.
+struct Gait {
+    /// Mean centroid velocity, m/s.
+    velocity: [f64; 3],
+    /// The hub turned upside down (its normal below the horizontal) at some sample.
+    flipped: bool,
+    /// Largest pitch of the hub (tilt of its normal in the world z–x plane), degrees.
+    max_pitch_deg: f64,
+}
+
+/// Sampling interval of the flip check, s (a flip takes about a field period).
+const FLIP_CHECK_S: f64 = 0.05;
+
+/// Run `scene` through the transient and the window.
+fn walker_gait(scene: &Scene) -> Gait {
     let mut sim = Simulation::from_scene(scene).unwrap();
     sim.run_until(SETTLE_S, |_| {}).unwrap();
     let a = sim.observe().centroid_m;
-    sim.run_until(SETTLE_S + WINDOW_S, |_| {}).unwrap();
+    let mut flipped = false;
+    let mut max_pitch_deg: f64 = 0.0;
+    let samples = (WINDOW_S / FLIP_CHECK_S).round() as usize;
+    for k in 1..=samples {
+        sim.run_until(SETTLE_S + k as f64 * FLIP_CHECK_S, |_| {})
+            .unwrap();
+        let [x, y, z, w] = sim.observe().orientation_xyzw;
+        let hub = UnitQuaternion::from_quaternion(Quaternion::new(w, x, y, z));
+        let normal = hub * Vector3::z();
+        flipped |= normal.z < 0.0;
+        max_pitch_deg = max_pitch_deg.max(normal.x.atan2(normal.z).to_degrees().abs());
+    }
     let b = sim.observe().centroid_m;
-    std::array::from_fn(|k| (b[k] - a[k]) / WINDOW_S)
+    Gait {
+        velocity: std::array::from_fn(|k| (b[k] - a[k]) / WINDOW_S),
+        flipped,
+        max_pitch_deg,
+    }
+}
+
+/// Mean centroid velocity over the window after the transient, m/s.
+fn walker_velocity(scene: &Scene) -> [f64; 3] {
+    walker_gait(scene).velocity
 }
 
 /// Heading change of each 30° increment of the steering program, degrees.
@@ -67,28 +103,75 @@ fn swimmer_per_cycle(name: &str) -> (f64, f64) {
     (per(0), per(2))
 }
 
-fn main() {
-    let grid: Vec<(f64, f64)> = [0.0115, 0.0145, 0.016]
+/// The thesis's field grid (fig. 4.2F): amplitude, T, and frequency, Hz.
+fn field_grid() -> Vec<(f64, f64)> {
+    [0.0115, 0.0145, 0.016]
         .iter()
         .flat_map(|b| [0.3, 0.5, 0.7].map(|f| (*b, f)))
-        .collect();
-    let speeds: Vec<[f64; 3]> = thread::scope(|s| {
-        let jobs: Vec<_> = grid
-            .iter()
+        .collect()
+}
+
+/// The lit walker's gait at every point of the field grid, with the magnetization of
+/// its preset or `magnetization_a_per_m`, in parallel.
+fn gaits_over_field_grid(magnetization_a_per_m: Option<f64>) -> Vec<Gait> {
+    thread::scope(|s| {
+        let jobs: Vec<_> = field_grid()
+            .into_iter()
             .map(|(b, f)| {
                 s.spawn(move || {
-                    walker_velocity(&scene(
-                        "walker_floor_lit",
-                        &[
-                            ("amplitude_t: 0.0145", format!("amplitude_t: {b}")),
-                            ("frequency_hz: 0.7", format!("frequency_hz: {f}")),
-                        ],
-                    ))
+                    let mut edits = vec![
+                        ("amplitude_t: 0.0145", format!("amplitude_t: {b}")),
+                        ("frequency_hz: 0.7", format!("frequency_hz: {f}")),
+                    ];
+                    if let Some(m) = magnetization_a_per_m {
+                        edits.push((
+                            "preset: sp1_walker",
+                            format!("preset: sp1_walker\n  magnetization_a_per_m: {m}"),
+                        ));
+                    }
+                    walker_gait(&scene("walker_floor_lit", &edits))
                 })
             })
             .collect();
         jobs.into_iter().map(|j| j.join().unwrap()).collect()
-    });
+    })
+}
+
+/// Walker magnetizations of the second table, A/m: the preset's and two above it.
+const MAGNETIZATIONS_A_PER_M: [f64; 3] = [30.0, 40.0, 50.0];
+
+/// Second table: mean speed along x and largest pitch, or "flips", over the field grid
+/// for each magnetization (what the `sp1_walker` calibration trades).
+fn print_magnetization_map() {
+    let grid = field_grid();
+    let header: Vec<String> = grid
+        .iter()
+        .map(|(b, f)| format!("{:.1} mT, {f} Hz", 1e3 * b))
+        .collect();
+    println!();
+    println!("| M (A/m) | {} |", header.join(" | "));
+    println!("|---|{}", "---|".repeat(grid.len()));
+    for m in MAGNETIZATIONS_A_PER_M {
+        let cells: Vec<String> = gaits_over_field_grid(Some(m))
+            .iter()
+            .map(|g| {
+                if g.flipped {
+                    "flips".to_string()
+                } else {
+                    format!("{:.2}, {:.0}°", 1e3 * g.velocity[0], g.max_pitch_deg)
+                }
+            })
+            .collect();
+        println!("| {m} | {} |", cells.join(" | "));
+    }
+}
+
+fn main() {
+    let grid = field_grid();
+    let speeds: Vec<[f64; 3]> = gaits_over_field_grid(None)
+        .iter()
+        .map(|g| g.velocity)
+        .collect();
     let (dark, up, down, turns, swim) = thread::scope(|s| {
         let dark = s.spawn(|| walker_velocity(&scene("walker_floor_dark", &[])));
         let up = s.spawn(|| walker_velocity(&scene("walker_incline_up", &[])));
@@ -149,4 +232,5 @@ fn main() {
         "| swimmer with one wing lit (`swimmer_phototaxis`) | x {:+.1e}, z {:+.1e} body lengths per cycle | toward the stiffer (lit, +x) wing (fig. 5.7c) |",
         taxis.0, taxis.1
     );
+    print_magnetization_map();
 }
