@@ -428,6 +428,14 @@ fn an_unwritable_recording_path_fails_before_the_run() {
     let missing = dir.join("no/such/folder/run.mcap");
     let under_file = plain.join("run.mcap");
     let full = Path::new("/dev/full");
+    // An earlier recording under the requested name: refused, and left as it was.
+    let earlier = dir.join("earlier.mcap");
+    std::fs::write(&earlier, "an earlier recording").unwrap();
+    let exists = format!(
+        "cannot record to {}: the file exists (recordings are never overwritten); remove it \
+         or choose another name",
+        earlier.display()
+    );
     let no_dir = |p: &Path| {
         format!(
             "cannot record to {}: Not a directory (os error 20)",
@@ -438,7 +446,7 @@ fn an_unwritable_recording_path_fails_before_the_run() {
         "recording to {} failed: No space left on device (os error 28)",
         full.display()
     );
-    let cases: [(&str, &str, &Path, String); 6] = [
+    let cases: [(&str, &str, &Path, String); 8] = [
         (
             "run",
             "--record",
@@ -458,6 +466,8 @@ fn an_unwritable_recording_path_fails_before_the_run() {
             no_dir(&plain.join("sub")),
         ),
         ("node", "--record", full, no_space),
+        ("run", "--record", &earlier, exists.clone()),
+        ("node", "--record", &earlier, exists),
     ];
     for (command, flag, path, expected) in cases {
         let started = Instant::now();
@@ -490,6 +500,10 @@ fn an_unwritable_recording_path_fails_before_the_run() {
         );
         assert!(started.elapsed() < Duration::from_secs(60));
     }
+    assert_eq!(
+        std::fs::read_to_string(&earlier).unwrap(),
+        "an earlier recording"
+    );
     let bad_rate = gelsim()
         .args(["run", WALKER, "--record-hz", "0", "--record"])
         .arg(dir.join("x.mcap"))

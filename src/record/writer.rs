@@ -42,6 +42,15 @@ pub enum RecordError {
         /// What the OS said.
         source: std::io::Error,
     },
+    /// The file exists already: a recording is never overwritten.
+    #[error(
+        "cannot record to {path}: the file exists (recordings are never overwritten); \
+         remove it or choose another name"
+    )]
+    Exists {
+        /// The file.
+        path: PathBuf,
+    },
     /// Writing failed (a full disk, an I/O error); what was flushed before stays readable.
     #[error("recording to {path} failed: {}", cause(source))]
     Write {
@@ -230,12 +239,21 @@ pub fn time_ns(t_s: f64) -> u64 {
 }
 
 impl Recorder {
-    /// Create (or truncate) `path`; fails, naming the path, when it cannot be written.
+    /// Create `path`; fails, naming the path, when it cannot be written or already exists
+    /// as a file (which is left untouched). A path that exists but is not a regular file
+    /// (a device such as `/dev/full`, a FIFO) is opened for writing.
     pub fn create(path: &Path) -> Result<Self, RecordError> {
-        Self::open(
-            path,
-            File::options().write(true).create(true).truncate(true),
-        )
+        if std::fs::metadata(path).is_ok_and(|m| !m.is_file()) {
+            return Self::open(path, File::options().write(true));
+        }
+        Self::create_new(path).map_err(|e| match e {
+            RecordError::Create { path, source }
+                if source.kind() == io::ErrorKind::AlreadyExists =>
+            {
+                RecordError::Exists { path }
+            }
+            e => e,
+        })
     }
 
     /// Create `path`, which must not exist yet (an existing file fails with
