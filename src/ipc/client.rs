@@ -69,7 +69,8 @@ impl Client {
     /// Connect to the server of `<prefix>/<namespace>`, waiting up to `timeout` for it.
     pub fn connect(prefix: &str, namespace: &str, timeout: Duration) -> Result<Self, IpcError> {
         let names = ServiceNames::new(prefix, namespace)?;
-        let node = service::node(&names, End::Client)?;
+        // The planner keeps its own signal handling.
+        let node = service::node(&names, End::Client, SignalHandlingMode::Disabled)?;
         let start = Instant::now();
         let services = loop {
             let error = match Services::open(&node, &names, End::Client) {

@@ -1,6 +1,8 @@
-//! The lockstep server: answers `step`, `reset`, `snapshot` and `restore` requests by
-//! driving one [`LocalSim`], publishes every resulting observation on `state`, and advances
-//! only when asked.
+//! Answering a robot's `step`, `reset`, `snapshot` and `restore` requests and publishing
+//! its `state` stream. An [`Endpoint`] holds the services and answers whatever waits when
+//! its host polls it, by calling a [`Served`] simulation; two hosts share it: the lockstep
+//! [`Server`] of `gelsim serve` (a [`LocalSim`], woken by its own wait set) and the ROS 2
+//! node (`gelsim node --ipc`, polled from the node's loop).
 
 use super::IpcError;
 use super::service::{self, End, RequestResponse, ServiceNames, Services};
@@ -9,10 +11,11 @@ use super::wire::{
     STATUS_MALFORMED, STATUS_OK, STATUS_REJECTED, SnapshotReply, SnapshotRequest, StepRequest,
     WireObservation,
 };
-use crate::sim::lockstep::{LocalSim, Lockstep, LockstepError, Snapshot};
+use crate::scene::Command;
+use crate::sim::lockstep::{Advance, LocalSim, Lockstep, LockstepError, Snapshot};
 use crate::sim::observation::Observation;
 use iceoryx2::node::Node;
-use iceoryx2::port::listener::Listener;
+use iceoryx2::port::listener::{Listener, ListenerWaitError};
 use iceoryx2::port::notifier::Notifier;
 use iceoryx2::port::publisher::{Publisher, PublisherCreateError};
 use iceoryx2::port::server::Server as RrServer;
@@ -20,23 +23,81 @@ use iceoryx2::prelude::*;
 use iceoryx2::service::port_factory::server::ServerCreateError;
 use std::collections::VecDeque;
 use std::fmt::Debug;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
-/// How often the server looks for requests without a wake-up and removes the resources
-/// of dead nodes (crashed clients).
+/// How often `gelsim serve` looks for requests without a wake-up.
 const TICK: Duration = Duration::from_millis(250);
+/// Least time between two removals of the resources of dead nodes (crashed clients); less
+/// than `TICK`, so that every tick of `gelsim serve` removes them.
+const CLEANUP_EVERY: Duration = Duration::from_millis(200);
 
 type Port<Req, Resp> = RrServer<ipc::Service, Req, (), Resp, ()>;
 
-/// A lockstep server of one robot.
+/// Why a served call gave no observation.
+#[derive(Debug, thiserror::Error)]
+pub enum ServeError {
+    /// As in process: a rejected command, or a simulation that cannot go on.
+    #[error(transparent)]
+    Lockstep(#[from] LockstepError),
+    /// The host refuses the call as a whole, nothing applied (e.g. a ROS 2 node paced by
+    /// the wall clock refuses `step`); counted as a rejection.
+    #[error("{0}")]
+    Refused(String),
+}
+
+/// A simulation that answers a robot's requests: the [`Lockstep`] calls, on in-process
+/// snapshots, plus the present observation (for failure replies).
+pub trait Served {
+    /// As [`Lockstep::step`].
+    fn step(&mut self, commands: &[Command], advance: Advance) -> Result<Observation, ServeError>;
+    /// As [`Lockstep::reset`].
+    fn reset(&mut self) -> Result<Observation, ServeError>;
+    /// As [`Lockstep::snapshot`].
+    fn snapshot(&mut self) -> Result<Snapshot, ServeError>;
+    /// As [`Lockstep::restore`].
+    fn restore(&mut self, snapshot: &Snapshot) -> Result<Observation, ServeError>;
+    /// The present observation.
+    fn observe(&self) -> Observation;
+}
+
+impl Served for LocalSim {
+    fn step(&mut self, commands: &[Command], advance: Advance) -> Result<Observation, ServeError> {
+        Ok(Lockstep::step(self, commands, advance)?)
+    }
+
+    fn reset(&mut self) -> Result<Observation, ServeError> {
+        Ok(Lockstep::reset(self)?)
+    }
+
+    fn snapshot(&mut self) -> Result<Snapshot, ServeError> {
+        Ok(Lockstep::snapshot(self)?)
+    }
+
+    fn restore(&mut self, snapshot: &Snapshot) -> Result<Observation, ServeError> {
+        Ok(Lockstep::restore(self, snapshot)?)
+    }
+
+    fn observe(&self) -> Observation {
+        self.simulation().observe()
+    }
+}
+
+/// The services of one robot, answered when the host polls.
 #[derive(Debug)]
-pub struct Server {
-    /// Wakes the loop when a client has sent a request.
+pub struct Endpoint {
+    /// Wakes the host when a client has sent a request.
     requests: Listener<ipc::Service>,
     core: Core,
 }
 
-/// Everything the request handlers change.
+/// A lockstep server of one robot (`gelsim serve`): an [`Endpoint`] around a [`LocalSim`].
+#[derive(Debug)]
+pub struct Server {
+    endpoint: Endpoint,
+    sim: LocalSim,
+}
+
+/// Everything the request handlers change, but the simulation.
 #[derive(Debug)]
 struct Core {
     /// Owns the ports; kept for their lifetime.
@@ -50,15 +111,17 @@ struct Core {
     /// Replies to the latest calls, for clients that send a call again.
     recent_observations: Recent<ObservationReply>,
     recent_snapshots: Recent<SnapshotReply>,
-    robot: Robot,
+    book: Book,
     /// Dead nodes whose resources were removed at start.
     cleaned_at_start: u64,
+    /// When the dead nodes of these names were last looked for.
+    cleaned: Instant,
 }
 
-/// The simulation and what the server keeps about it.
+/// What the endpoint keeps about the robot: its snapshots, the state stream, the count
+/// of rejected calls.
 #[derive(Debug)]
-struct Robot {
-    sim: LocalSim,
+struct Book {
     state: Publisher<ipc::Service, WireObservation, ()>,
     snapshots: VecDeque<(u64, Snapshot)>,
     max_snapshots: usize,
@@ -120,26 +183,36 @@ fn publisher(
         })
 }
 
-impl Server {
-    /// Serve `sim` under `names`, keeping at most `max_snapshots` snapshots (≥ 1).
+impl Endpoint {
+    /// Serve a robot under `names`, keeping at most `max_snapshots` snapshots (≥ 1);
+    /// `now` is its present observation. SIGINT and SIGTERM stay with the host.
     ///
     /// First removes the stale resources of dead nodes of these names (e.g. a SIGKILLed
     /// server). Fails if another live server serves `names`, or if the robot does not fit
     /// the wire form ([`super::wire::MAX_PIECES`], [`super::wire::MAX_LIMBS`]).
-    pub fn start(
-        sim: LocalSim,
+    pub fn open(
         names: ServiceNames,
         max_snapshots: usize,
+        now: &Observation,
+    ) -> Result<Self, IpcError> {
+        Self::open_with(names, max_snapshots, now, SignalHandlingMode::Disabled)
+    }
+
+    fn open_with(
+        names: ServiceNames,
+        max_snapshots: usize,
+        now: &Observation,
+        signals: SignalHandlingMode,
     ) -> Result<Self, IpcError> {
         if max_snapshots == 0 {
             return Err(IpcError::Setup(
                 "max_snapshots = 0: must be at least 1".to_string(),
             ));
         }
-        WireObservation::new(&sim.simulation().observe()).map_err(|e| {
+        WireObservation::new(now).map_err(|e| {
             IpcError::Setup(format!("this robot does not fit an IPC observation: {e}"))
         })?;
-        let node = service::node(&names, End::Server)?;
+        let node = service::node(&names, End::Server, signals)?;
         let cleaned = service::remove_dead_nodes(&names);
         let services = Services::open(&node, &names, End::Server)?;
         let core = Core {
@@ -150,8 +223,7 @@ impl Server {
             replied: Services::notifier(&services.replies)?,
             recent_observations: Recent(VecDeque::new()),
             recent_snapshots: Recent(VecDeque::new()),
-            robot: Robot {
-                sim,
+            book: Book {
                 state: publisher(&services, &names)?,
                 snapshots: VecDeque::new(),
                 max_snapshots,
@@ -161,8 +233,9 @@ impl Server {
             _node: node,
             names,
             cleaned_at_start: cleaned,
+            cleaned: Instant::now(),
         };
-        Ok(Server {
+        Ok(Endpoint {
             requests: Services::listener(&services.requests)?,
             core,
         })
@@ -178,10 +251,66 @@ impl Server {
         &self.core.names
     }
 
+    /// Calls refused or commands rejected since the start (as the replies report).
+    pub fn rejected_commands(&self) -> u64 {
+        self.core.book.rejected_commands
+    }
+
+    /// Publish `observation` on the `state` stream (a host that advances on its own
+    /// publishes as it goes; after a served call the endpoint publishes by itself).
+    pub fn publish_state(&mut self, observation: &Observation) {
+        self.core.book.publish(&wire_observation(observation));
+    }
+
+    /// Wait until a client sends a request, `timeout` passes or a signal arrives
+    /// (whichever is first: the host then looks at its own stop flag).
+    pub fn wait(&self, timeout: Duration) -> Result<(), IpcError> {
+        match self.requests.timed_wait(|_| {}, timeout) {
+            Ok(_) | Err(ListenerWaitError::InterruptSignal) => Ok(()),
+            Err(e) => Err(IpcError::Transport(format!("waiting for requests: {e}"))),
+        }
+    }
+
+    /// Answer every waiting request by calling `served`, and at most every 200 ms remove the
+    /// resources of dead nodes of these names; true if a request was answered. A client
+    /// that dies mid-request only loses its reply; a bad request gets a reply saying why.
+    pub fn poll(&mut self, served: &mut impl Served) -> bool {
+        self.core.poll(&self.requests, served)
+    }
+}
+
+impl Server {
+    /// Serve `sim` under `names`, keeping at most `max_snapshots` snapshots (≥ 1); the
+    /// server takes SIGINT and SIGTERM (they end [`Server::run`]). Fails as
+    /// [`Endpoint::open`].
+    pub fn start(
+        sim: LocalSim,
+        names: ServiceNames,
+        max_snapshots: usize,
+    ) -> Result<Self, IpcError> {
+        let now = sim.simulation().observe();
+        let signals = SignalHandlingMode::HandleTerminationRequests;
+        let endpoint = Endpoint::open_with(names, max_snapshots, &now, signals)?;
+        Ok(Server { endpoint, sim })
+    }
+
+    /// Dead nodes whose stale resources were removed at start.
+    pub fn cleaned_dead_nodes(&self) -> u64 {
+        self.endpoint.cleaned_dead_nodes()
+    }
+
+    /// `<prefix>/<namespace>` served.
+    pub fn names(&self) -> &ServiceNames {
+        self.endpoint.names()
+    }
+
     /// Answer requests until SIGINT or SIGTERM. A client that dies mid-request only loses
     /// its reply; a bad request gets a reply saying why; either way the server goes on.
     pub fn run(&mut self) -> Result<(), IpcError> {
-        let Server { requests, core } = self;
+        let Server {
+            endpoint: Endpoint { requests, core },
+            sim,
+        } = self;
         let failed = |e: &dyn std::fmt::Display| IpcError::Setup(format!("waitset: {e}"));
         let waitset = WaitSetBuilder::new()
             .create::<ipc::Service>()
@@ -189,24 +318,13 @@ impl Server {
         let woken = waitset
             .attach_notification(requests)
             .map_err(|e| failed(&e))?;
+        // A request whose wake-up was missed waits at most one tick; the poll of a tick
+        // also removes the resources of dead nodes.
         let tick = waitset.attach_interval(TICK).map_err(|e| failed(&e))?;
         waitset
             .wait_and_process(|id| {
-                if id.has_event_from(&woken) {
-                    // Drain the notifications, or the waitset wakes again at once.
-                    if let Err(e) = requests.try_wait(|_| {}) {
-                        eprintln!("gelsim serve: reading request events: {e}");
-                    }
-                    core.answer_all();
-                }
-                if id.has_event_from(&tick) {
-                    // A request whose wake-up was missed waits at most one tick.
-                    core.answer_all();
-                    // Idle here: no request of a dead client is held (see service::config).
-                    let cleaned = service::remove_dead_nodes(&core.names);
-                    if cleaned > 0 {
-                        eprintln!("gelsim serve: removed the resources of {cleaned} dead node(s)");
-                    }
+                if id.has_event_from(&woken) || id.has_event_from(&tick) {
+                    core.poll(requests, sim);
                 }
                 CallbackProgression::Continue
             })
@@ -216,26 +334,49 @@ impl Server {
 }
 
 impl Core {
-    /// Answer every waiting request (step first, then reset, restore, snapshot).
-    fn answer_all(&mut self) {
+    /// [`Endpoint::poll`], the notifications coming on `requests`.
+    fn poll(&mut self, requests: &Listener<ipc::Service>, served: &mut impl Served) -> bool {
+        // Drain the notifications (they only wake a waiting host).
+        if let Err(e) = requests.try_wait(|_| {}) {
+            eprintln!("gelsim: {}: reading request events: {e}", self.names.root());
+        }
+        let answered = self.answer_all(served);
+        if self.cleaned.elapsed() >= CLEANUP_EVERY {
+            self.cleaned = Instant::now();
+            // Idle here: no request of a dead client is held (see service::config).
+            let cleaned = service::remove_dead_nodes(&self.names);
+            if cleaned > 0 {
+                eprintln!(
+                    "gelsim: {}: removed the resources of {cleaned} dead node(s)",
+                    self.names.root()
+                );
+            }
+        }
+        answered
+    }
+
+    /// Answer every waiting request (step first, then reset, restore, snapshot) by calling
+    /// `served`; true if there was one.
+    fn answer_all(&mut self, served: &mut impl Served) -> bool {
         let mut answered = false;
         loop {
             let mut any = false;
-            let (robot, observations) = (&mut self.robot, &mut self.recent_observations);
+            let (book, observations) = (&mut self.book, &mut self.recent_observations);
             any |= answer(&self.step.receive(), "step", observations, |r| {
-                robot.on_step(r)
+                book.on_step(served, r)
             });
             any |= answer(&self.reset.receive(), "reset", observations, |_| {
-                robot.on_reset()
+                let result = served.reset();
+                book.reply(served, result)
             });
             any |= answer(&self.restore.receive(), "restore", observations, |r| {
-                robot.on_restore(r)
+                book.on_restore(served, r)
             });
             any |= answer(
                 &self.snapshot.receive(),
                 "snapshot",
                 &mut self.recent_snapshots,
-                |_| robot.on_snapshot(),
+                |_| book.on_snapshot(served),
             );
             if !any {
                 break;
@@ -243,34 +384,35 @@ impl Core {
             answered = true;
         }
         if answered && let Err(e) = self.replied.notify() {
-            eprintln!("gelsim serve: notifying clients: {e}");
+            eprintln!("gelsim: {}: notifying clients: {e}", self.names.root());
         }
+        answered
     }
 }
 
-impl Robot {
-    fn on_step(&mut self, request: &StepRequest) -> ObservationReply {
+impl Book {
+    fn on_step(&mut self, served: &mut impl Served, request: &StepRequest) -> ObservationReply {
         match request.decode() {
             Ok((commands, advance)) => {
-                let result = self.sim.step(&commands, advance);
-                self.reply(result)
+                let result = served.step(&commands, advance);
+                self.reply(served, result)
             }
             Err(e) => {
                 self.rejected_commands += 1;
-                eprintln!("gelsim serve: step: malformed request: {e}");
-                self.failure(STATUS_MALFORMED, 0, &e.to_string())
+                eprintln!("gelsim: step: malformed request: {e}");
+                self.failure(served, STATUS_MALFORMED, 0, &e.to_string())
             }
         }
     }
 
-    fn on_reset(&mut self) -> ObservationReply {
-        let result = self.sim.reset();
-        self.reply(result)
-    }
-
-    fn on_snapshot(&mut self) -> SnapshotReply {
-        let result = self.sim.snapshot();
-        match result {
+    fn on_snapshot(&mut self, served: &mut impl Served) -> SnapshotReply {
+        let failed = |message: &str| SnapshotReply {
+            call_id: 0,
+            status: STATUS_FAILED,
+            handle: 0,
+            message: Message::truncated(message),
+        };
+        match served.snapshot() {
             Ok(snapshot) => {
                 let handle = self.next_handle;
                 self.next_handle += 1;
@@ -285,36 +427,47 @@ impl Robot {
                     message: Message::default(),
                 }
             }
-            Err(e) => SnapshotReply {
-                call_id: 0,
-                status: STATUS_FAILED,
-                handle: 0,
-                message: Message::truncated(&e.to_string()),
-            },
+            Err(ServeError::Refused(message)) => {
+                self.rejected_commands += 1;
+                failed(&message)
+            }
+            Err(e) => failed(&e.to_string()),
         }
     }
 
-    fn on_restore(&mut self, request: &RestoreRequest) -> ObservationReply {
+    fn on_restore(
+        &mut self,
+        served: &mut impl Served,
+        request: &RestoreRequest,
+    ) -> ObservationReply {
         let Some((_, snapshot)) = self.snapshots.iter().find(|(h, _)| *h == request.handle) else {
             let message = format!(
                 "snapshot {} is unknown to this server: handles come from its snapshot \
                  replies, and it keeps the newest {}",
                 request.handle, self.max_snapshots
             );
-            return self.failure(STATUS_FAILED, 0, &message);
+            return self.failure(served, STATUS_FAILED, 0, &message);
         };
-        let result = self.sim.restore(snapshot);
-        self.reply(result)
+        let result = served.restore(snapshot);
+        self.reply(served, result)
+    }
+
+    fn publish(&mut self, observation: &WireObservation) {
+        if let Err(e) = self.state.send_copy(*observation) {
+            eprintln!("gelsim: publishing state: {e}");
+        }
     }
 
     /// The reply for `result`; publishes the observation on `state` when it succeeded.
-    fn reply(&mut self, result: Result<Observation, LockstepError>) -> ObservationReply {
+    fn reply(
+        &mut self,
+        served: &impl Served,
+        result: Result<Observation, ServeError>,
+    ) -> ObservationReply {
         match result {
             Ok(obs) => {
                 let observation = wire_observation(&obs);
-                if let Err(e) = self.state.send_copy(observation) {
-                    eprintln!("gelsim serve: publishing state: {e}");
-                }
+                self.publish(&observation);
                 ObservationReply {
                     call_id: 0,
                     status: STATUS_OK,
@@ -324,33 +477,43 @@ impl Robot {
                     observation,
                 }
             }
-            Err(LockstepError::Command { index, source }) => {
+            Err(ServeError::Lockstep(LockstepError::Command { index, source })) => {
                 self.rejected_commands += 1;
-                eprintln!("gelsim serve: step: command {index} rejected: {source}");
-                self.failure(STATUS_REJECTED, index as u32, &source.to_string())
+                eprintln!("gelsim: step: command {index} rejected: {source}");
+                self.failure(served, STATUS_REJECTED, index as u32, &source.to_string())
             }
-            Err(e @ LockstepError::Sim(_)) => {
-                eprintln!("gelsim serve: {e}");
-                self.failure(STATUS_FAILED, 0, &e.to_string())
+            Err(ServeError::Refused(message)) => {
+                self.rejected_commands += 1;
+                self.failure(served, STATUS_FAILED, 0, &message)
+            }
+            Err(e @ ServeError::Lockstep(LockstepError::Sim(_))) => {
+                eprintln!("gelsim: {e}");
+                self.failure(served, STATUS_FAILED, 0, &e.to_string())
             }
         }
     }
 
     /// A failure reply carrying the present observation.
-    fn failure(&self, status: u32, command_index: u32, message: &str) -> ObservationReply {
+    fn failure(
+        &self,
+        served: &impl Served,
+        status: u32,
+        command_index: u32,
+        message: &str,
+    ) -> ObservationReply {
         ObservationReply {
             call_id: 0,
             status,
             command_index,
             rejected_commands: self.rejected_commands,
             message: Message::truncated(message),
-            observation: wire_observation(&self.sim.simulation().observe()),
+            observation: wire_observation(&served.observe()),
         }
     }
 }
 
 fn wire_observation(obs: &Observation) -> WireObservation {
-    WireObservation::new(obs).expect("Server::start checked that the robot fits the wire")
+    WireObservation::new(obs).expect("Endpoint::open checked that the robot fits the wire")
 }
 
 /// What `Server::receive` returns.
@@ -380,13 +543,13 @@ where
                 response
             });
             if let Err(e) = request.send_copy(response) {
-                eprintln!("gelsim serve: {service}: reply not delivered (client gone?): {e}");
+                eprintln!("gelsim: {service}: reply not delivered (client gone?): {e}");
             }
             true
         }
         Ok(None) => false,
         Err(e) => {
-            eprintln!("gelsim serve: {service}: receiving: {e}");
+            eprintln!("gelsim: {service}: receiving: {e}");
             false
         }
     }

@@ -49,16 +49,17 @@ fn node_name(names: &ServiceNames, end: End) -> String {
     format!("gelsim-{end} {}", names.root())
 }
 
-/// A node for one end of `names`' services (named after both; a client leaves the
-/// planner's signal handling alone).
-pub(super) fn node(names: &ServiceNames, end: End) -> Result<Node<ipc::Service>, IpcError> {
+/// A node for one end of `names`' services (named after both). `signals`: whether
+/// iceoryx2 takes SIGINT and SIGTERM (`gelsim serve`) or leaves them to the host program
+/// (a planner's client, the ROS 2 node).
+pub(super) fn node(
+    names: &ServiceNames,
+    end: End,
+    signals: SignalHandlingMode,
+) -> Result<Node<ipc::Service>, IpcError> {
     let name = node_name(names, end);
     let name = NodeName::new(&name)
         .map_err(|e| IpcError::Setup(format!("node name {name:?} is not valid: {e}")))?;
-    let signals = match end {
-        End::Server => SignalHandlingMode::HandleTerminationRequests,
-        End::Client => SignalHandlingMode::Disabled,
-    };
     NodeBuilder::new()
         .name(&name)
         .config(&config())

@@ -80,13 +80,21 @@ impl LocalSim {
     pub fn simulation(&self) -> &Simulation {
         &self.sim
     }
-}
 
-impl Lockstep for LocalSim {
-    type Snapshot = Snapshot;
-    type Error = LockstepError;
+    /// The simulation being driven, to change between calls (e.g. a ROS 2 node applying
+    /// the commands of its topics).
+    pub fn simulation_mut(&mut self) -> &mut Simulation {
+        &mut self.sim
+    }
 
-    fn step(&mut self, commands: &[Command], advance: Advance) -> Result<Observation, Self::Error> {
+    /// [`Lockstep::step`], calling `after_step` after every mechanics step (a host that
+    /// publishes at sim-time rates while a call advances); the same steps as `step`.
+    pub fn step_with(
+        &mut self,
+        commands: &[Command],
+        advance: Advance,
+        mut after_step: impl FnMut(&Simulation),
+    ) -> Result<Observation, LockstepError> {
         for (index, command) in commands.iter().enumerate() {
             self.sim
                 .apply(command.clone())
@@ -96,11 +104,21 @@ impl Lockstep for LocalSim {
             Advance::Steps(n) => {
                 for _ in 0..n {
                     self.sim.step()?;
+                    after_step(&self.sim);
                 }
             }
-            Advance::Duration(d_s) => self.sim.run_until(self.sim.time_s() + d_s, |_| {})?,
+            Advance::Duration(d_s) => self.sim.run_until(self.sim.time_s() + d_s, after_step)?,
         }
         Ok(self.sim.observe())
+    }
+}
+
+impl Lockstep for LocalSim {
+    type Snapshot = Snapshot;
+    type Error = LockstepError;
+
+    fn step(&mut self, commands: &[Command], advance: Advance) -> Result<Observation, Self::Error> {
+        self.step_with(commands, advance, |_| {})
     }
 
     fn reset(&mut self) -> Result<Observation, Self::Error> {
