@@ -10,7 +10,7 @@ mod run;
 mod serve;
 mod trace;
 
-use crate::ros::node::RecordTo;
+use crate::ros::node::{IpcConfig, RecordTo};
 use crate::view;
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -72,9 +72,22 @@ enum Command {
         /// Namespace of each robot, in scene order (default: /<scene file stem>).
         #[arg(long = "namespace")]
         namespaces: Vec<String>,
-        /// Real-time factor, or `max` to run as fast as possible.
+        /// Real-time factor, `max` to run as fast as possible, or `lockstep` to advance
+        /// only when an iceoryx2 client calls step, reset or restore (needs --ipc and one
+        /// scene).
         #[arg(long, default_value = "1")]
         rate: String,
+        /// Also serve each robot's iceoryx2 services, as `gelsim serve` does (step, reset,
+        /// snapshot, restore, state under <ipc-prefix>/<namespace>/). A paced node
+        /// (--rate F or max) serves snapshot and state and refuses the others.
+        #[arg(long)]
+        ipc: bool,
+        /// First part of every iceoryx2 service name.
+        #[arg(long, default_value = "gelsim", requires = "ipc")]
+        ipc_prefix: String,
+        /// Snapshots kept per robot over iceoryx2 (the oldest is dropped beyond this).
+        #[arg(long, default_value_t = 1024, requires = "ipc")]
+        max_snapshots: usize,
         /// DDS domain id (ROS_DOMAIN_ID).
         #[arg(long, default_value_t = 0)]
         domain_id: u16,
@@ -234,6 +247,9 @@ pub fn main() -> ExitCode {
             scenes,
             namespaces,
             rate,
+            ipc,
+            ipc_prefix,
+            max_snapshots,
             domain_id,
             duration,
             state_hz,
@@ -245,6 +261,10 @@ pub fn main() -> ExitCode {
             &scenes,
             &namespaces,
             &rate,
+            ipc.then_some(IpcConfig {
+                prefix: ipc_prefix,
+                max_snapshots,
+            }),
             domain_id,
             duration,
             state_hz,

@@ -1,18 +1,21 @@
 //! `gelsim node`: parse the options, load the scenes, run the ROS 2 node.
 
-use crate::ros::node::{NodeConfig, Pacing, PublishRates, RecordTo, run};
+use crate::ros::node::{IpcConfig, NodeConfig, Pacing, PublishRates, RecordTo, run};
 use crate::scene::Scene;
 use std::error::Error;
 use std::path::PathBuf;
 
 fn pacing(rate: &str) -> Result<Pacing, String> {
-    if rate == "max" {
-        return Ok(Pacing::Max);
+    match rate {
+        "max" => return Ok(Pacing::Max),
+        "lockstep" => return Ok(Pacing::Lockstep),
+        _ => {}
     }
     match rate.parse::<f64>() {
         Ok(f) if f.is_finite() && f > 0.0 => Ok(Pacing::RealTime(f)),
         _ => Err(format!(
-            "--rate = {rate}: must be a positive real-time factor (e.g. 1, 0.5, 10) or max"
+            "--rate = {rate}: must be a positive real-time factor (e.g. 1, 0.5, 10), max or \
+             lockstep"
         )),
     }
 }
@@ -31,6 +34,7 @@ pub fn node(
     scenes: &[PathBuf],
     namespaces: &[String],
     rate: &str,
+    ipc: Option<IpcConfig>,
     domain_id: u16,
     duration: Option<f64>,
     state_hz: f64,
@@ -81,5 +85,6 @@ pub fn node(
         rates,
         duration_s: duration,
         record,
+        ipc,
     })
 }

@@ -2,6 +2,8 @@
 //! planners drive them with (DESIGN §2: depends on `sim`, never the reverse).
 //!
 //! `gelsim serve SCENE` runs a [`Server`] around a [`LocalSim`](crate::sim::lockstep::LocalSim);
+//! `gelsim node SCENE --ipc` serves the same services from the ROS 2 node through the same
+//! [`Endpoint`] (stepped by clients with `--rate lockstep`);
 //! a [`Client`] implements the same [`Lockstep`](crate::sim::lockstep::Lockstep) trait, so
 //! a planner written against the trait runs in-process or over shared memory unchanged, with
 //! bit-identical observations. Services, under `<prefix>/<namespace>/`:
@@ -43,7 +45,7 @@ mod service;
 pub mod wire;
 
 pub use client::{Client, Snapshot, StateStream};
-pub use server::Server;
+pub use server::{Endpoint, ServeError, Served, Server};
 pub use service::{MAX_CLIENTS, ServiceNames};
 
 /// Why an IPC call or the server failed.
@@ -54,7 +56,8 @@ pub enum IpcError {
     Setup(String),
     /// Another live server serves these names.
     #[error(
-        "another gelsim server is already serving {0}; stop it or choose another --prefix/--namespace"
+        "another gelsim server is already serving {0}; stop it or choose another prefix \
+         (serve --prefix, node --ipc-prefix) or --namespace"
     )]
     AlreadyServed(String),
     /// No server answered in time.

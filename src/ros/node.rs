@@ -7,6 +7,11 @@
 //! (world → `<ns>/base_link`), `/clock` (rosgraph_msgs/Clock, sim time) and
 //! `/diagnostics`. Every stamp is sim time. State topics are reliable and
 //! transient-local with depth 1, so a subscriber that joins late gets the current state.
+//!
+//! With [`NodeConfig::ipc`] each robot also serves the iceoryx2 services of `gelsim serve`
+//! (`step`, `reset`, `snapshot`, `restore`, `state`) under `<prefix>/<ns>`, answered by
+//! the same [`Endpoint`] code. Under [`Pacing::Lockstep`] the node advances only when a
+//! client calls; paced nodes refuse `step`, `reset` and `restore`.
 
 use super::convert;
 use super::diagnostics::CommandTally;
@@ -15,9 +20,11 @@ use super::messages::{
     BodyState, Clock, DiagnosticArray, DiagnosticStatus, FieldCommand, KeyValue, LegSpan,
     LightCommand, MagneticField, MarkerArray, PoseStamped, RosMessage, TFMessage,
 };
+use crate::ipc::{Endpoint, ServeError, Served, ServiceNames};
 use crate::record::{self, RecordError, Recorder, RobotRecording};
-use crate::scene::Scene;
+use crate::scene::{Command, Scene};
 use crate::sim::Simulation;
+use crate::sim::lockstep::{Advance, LocalSim, Lockstep, LockstepError, Snapshot};
 use crate::sim::observation::Observation;
 use crate::sim::schedule::Every;
 use crate::sim::submodels::Drive;
@@ -43,6 +50,29 @@ pub enum Pacing {
     RealTime(f64),
     /// As fast as the machine allows.
     Max,
+    /// Only when an IPC client asks (`step`, `reset`, `restore`): needs
+    /// [`NodeConfig::ipc`] and exactly one robot (/clock is one time for the whole node).
+    Lockstep,
+}
+
+impl Pacing {
+    /// As `--rate` takes it: the factor, `max` or `lockstep`.
+    fn flag(&self) -> String {
+        match self {
+            Pacing::RealTime(f) => f.to_string(),
+            Pacing::Max => "max".into(),
+            Pacing::Lockstep => "lockstep".into(),
+        }
+    }
+}
+
+/// The iceoryx2 services of a node's robots.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct IpcConfig {
+    /// First part of the service names: robot `<ns>` serves under `<prefix>/<ns>`.
+    pub prefix: String,
+    /// Snapshots kept per robot (the oldest is dropped beyond this), ≥ 1.
+    pub max_snapshots: usize,
 }
 
 /// Publish rates in sim time, Hz.
@@ -85,6 +115,8 @@ pub struct NodeConfig {
     /// Where everything published and every command received (with its outcome) is
     /// recorded (see `crate::record`).
     pub record: RecordTo,
+    /// Serve each robot over iceoryx2 too (`None`: DDS only).
+    pub ipc: Option<IpcConfig>,
 }
 
 /// Where `gelsim node` records.
@@ -199,10 +231,22 @@ fn subscription<M: RosMessage + DeserializeOwned + 'static>(
     Ok(node.create_subscription(&topic, Some(qos))?)
 }
 
-/// One robot of the node: its simulation, topics and command statistics.
+/// One robot of the node: its simulation and its topics.
 struct Robot {
+    sim: LocalSim,
+    io: RobotIo,
+}
+
+impl Robot {
+    fn view(&mut self) -> RobotView<'_> {
+        (self.sim.simulation(), &mut self.io)
+    }
+}
+
+/// One robot's topics, command statistics and recording bookkeeping (everything but the
+/// simulation, so that it can publish while the simulation steps).
+struct RobotIo {
     namespace: String,
-    sim: Simulation,
     pose: Publisher<PoseStamped>,
     leg_span: Publisher<LegSpan>,
     body_state: Publisher<BodyState>,
@@ -215,16 +259,15 @@ struct Robot {
     recording: Option<RobotRecording>,
 }
 
-impl Robot {
-    fn new(node: &mut Node, scene: &Scene, namespace: &str) -> Result<Self, Box<dyn Error>> {
+impl RobotIo {
+    fn new(node: &mut Node, namespace: &str) -> Result<Self, Box<dyn Error>> {
         let state = QosProfile::publisher_default()
             .reliability_reliable(WhenFull::DEFAULT)
             .durability(Durability::TransientLocal)
             .history(History::KeepLast { depth: 1 });
         let topic = |leaf: &str| format!("{namespace}/{leaf}");
-        Ok(Robot {
+        Ok(RobotIo {
             namespace: namespace.to_string(),
-            sim: Simulation::from_scene_for(scene, Drive::Commanded)?,
             pose: publisher(node, &topic("pose"), state.clone())?,
             leg_span: publisher(node, &topic("leg_span"), state.clone())?,
             body_state: publisher(node, &topic("body_state"), state.clone())?,
@@ -242,45 +285,47 @@ impl Robot {
         convert::base_link_frame(&self.namespace)
     }
 
-    /// Apply every command that has arrived; count and report the rejected ones (and
-    /// record each with its outcome).
-    fn take_commands(&mut self, rec: &mut Recording) {
-        let t = self.sim.time_s();
+    /// Apply to `sim` every command that has arrived; count and report the rejected ones
+    /// (and record each with its outcome).
+    fn take_commands(&mut self, sim: &mut Simulation, rec: &mut Recording) {
+        let t = sim.time_s();
         let mut outcomes = Vec::new();
-        let sim = &self.sim;
-        let recording = &mut self.recording;
-        take(
-            &self.light,
-            "light",
-            t,
-            rec,
-            recording,
-            &mut outcomes,
-            |m| {
-                convert::light_command(m, sim.light_direction(&m.source)).map_err(|e| e.to_string())
-            },
-        );
-        take(
-            &self.field,
-            "field",
-            t,
-            rec,
-            recording,
-            &mut outcomes,
-            |m| convert::field_command(m).map_err(|e| e.to_string()),
-        );
-        take(
-            &self.magnetic_field,
-            "magnetic_field",
-            t,
-            rec,
-            recording,
-            &mut outcomes,
-            |m| Ok(convert::magnetic_field_command(m)),
-        );
+        {
+            let sim: &Simulation = sim;
+            let recording = &mut self.recording;
+            take(
+                &self.light,
+                "light",
+                t,
+                rec,
+                recording,
+                &mut outcomes,
+                |m| {
+                    convert::light_command(m, sim.light_direction(&m.source))
+                        .map_err(|e| e.to_string())
+                },
+            );
+            take(
+                &self.field,
+                "field",
+                t,
+                rec,
+                recording,
+                &mut outcomes,
+                |m| convert::field_command(m).map_err(|e| e.to_string()),
+            );
+            take(
+                &self.magnetic_field,
+                "magnetic_field",
+                t,
+                rec,
+                recording,
+                &mut outcomes,
+                |m| Ok(convert::magnetic_field_command(m)),
+            );
+        }
         for (topic, had_input, outcome) in outcomes {
-            let result =
-                outcome.and_then(|command| self.sim.apply(command).map_err(|e| e.to_string()));
+            let result = outcome.and_then(|command| sim.apply(command).map_err(|e| e.to_string()));
             if let Some(r) = self.recording.as_mut() {
                 rec.with(t, |rec| {
                     r.command_outcome(rec, t, topic, had_input, &result)
@@ -296,10 +341,27 @@ impl Robot {
         }
     }
 
-    /// The observation to publish; an error if any of it is not finite (nothing is then
-    /// published or recorded).
-    fn sound_observation(&self) -> Result<Observation, Box<dyn Error>> {
-        let o = self.sim.observe();
+    /// Count the commands of an IPC `step` call by its result (those before a rejected
+    /// one were applied), warning of a rejection.
+    fn count_ipc_step(&mut self, commands: usize, result: &Result<Observation, LockstepError>) {
+        let applied = match result {
+            Err(LockstepError::Command { index, .. }) => *index,
+            _ => commands,
+        };
+        for _ in 0..applied {
+            self.commands.count("ipc step", &Ok(()));
+        }
+        if let Err(LockstepError::Command { index, source }) = result {
+            let reason = format!("command {index} rejected: {source}");
+            eprintln!("warning: {}/ipc step: {reason}", self.namespace);
+            self.commands.count("ipc step", &Err(reason));
+        }
+    }
+
+    /// The observation of `sim` to publish; an error if any of it is not finite (nothing
+    /// is then published or recorded).
+    fn sound_observation(&self, sim: &Simulation) -> Result<Observation, Box<dyn Error>> {
+        let o = sim.observe();
         match o.first_non_finite() {
             None => Ok(o),
             Some(field) => Err(format!(
@@ -310,11 +372,10 @@ impl Robot {
         }
     }
 
-    fn publish_state(&self, rec: &mut Recording) -> Result<(), Box<dyn Error>> {
-        let o = self.sound_observation()?;
+    fn publish_state(&self, o: &Observation, rec: &mut Recording) -> Result<(), Box<dyn Error>> {
         let ns = &self.namespace;
-        let pose = convert::pose_stamped(&o, WORLD_FRAME);
-        let span = convert::leg_span(&o, &self.base_frame());
+        let pose = convert::pose_stamped(o, WORLD_FRAME);
+        let span = convert::leg_span(o, &self.base_frame());
         rec.write(&record::topic(ns, "pose"), o.time_s, &pose);
         rec.write(&record::topic(ns, "leg_span"), o.time_s, &span);
         // Not published (the node's field input is `<ns>/magnetic_field`), but recorded
@@ -322,7 +383,7 @@ impl Robot {
         rec.write(
             &record::topic(ns, "applied_field"),
             o.time_s,
-            &convert::magnetic_field(&o, WORLD_FRAME),
+            &convert::magnetic_field(o, WORLD_FRAME),
         );
         self.pose
             .publish(pose)
@@ -333,12 +394,12 @@ impl Robot {
         Ok(())
     }
 
-    fn publish_body(&self, rec: &mut Recording) -> Result<(), Box<dyn Error>> {
-        let o = self.sound_observation()?;
+    fn publish_body(&self, sim: &Simulation, rec: &mut Recording) -> Result<(), Box<dyn Error>> {
+        let o = self.sound_observation(sim)?;
         let ns = &self.namespace;
         let state = convert::body_state(&o, WORLD_FRAME);
         let header = convert::header(o.time_s, WORLD_FRAME);
-        let markers = body_markers(&self.sim, &self.namespace, &header);
+        let markers = body_markers(sim, &self.namespace, &header);
         rec.write(&record::topic(ns, "body_state"), o.time_s, &state);
         rec.write(&record::topic(ns, "markers"), o.time_s, &markers);
         self.body_state
@@ -351,8 +412,8 @@ impl Robot {
     }
 
     /// Diagnostics of this robot (WARN while commands were rejected since the last report).
-    fn status(&mut self, wall_s: f64) -> DiagnosticStatus {
-        self.commands.status(&self.namespace, &self.sim, wall_s)
+    fn status(&mut self, sim: &Simulation, wall_s: f64) -> DiagnosticStatus {
+        self.commands.status(&self.namespace, sim, wall_s)
     }
 }
 
@@ -394,10 +455,308 @@ fn recording_stem(robots: &[(Scene, String)]) -> String {
     names.join("+")
 }
 
+/// The sim-time instants of everything the node publishes.
+#[derive(Debug, Clone, Copy)]
+struct Schedules {
+    state: Every,
+    body: Every,
+    clock: Every,
+    diagnostics: Every,
+}
+
+impl Schedules {
+    /// Every topic due at the first check.
+    fn new(rates: &PublishRates) -> Self {
+        Schedules {
+            state: Every::new(rates.state_hz),
+            body: Every::new(rates.body_hz),
+            clock: Every::new(rates.clock_hz),
+            diagnostics: Every::new(rates.diagnostics_hz),
+        }
+    }
+}
+
+/// The node's shared topics (`/tf`, `/clock`, `/diagnostics`) and what is due when.
+struct Outputs {
+    tf: Publisher<TFMessage>,
+    clock: Publisher<Clock>,
+    diagnostics: Publisher<DiagnosticArray>,
+    rates: PublishRates,
+    due: Schedules,
+    started: Instant,
+}
+
+/// A robot as the publishing sees it: its simulation, its topics.
+type RobotView<'a> = (&'a Simulation, &'a mut RobotIo);
+
+impl Outputs {
+    fn new(node: &mut Node, rates: PublishRates) -> Result<Self, Box<dyn Error>> {
+        let stream = QosProfile::publisher_default()
+            .reliability_reliable(WhenFull::DEFAULT)
+            .durability(Durability::Volatile)
+            .history(History::KeepLast { depth: 10 });
+        let latched = stream
+            .clone()
+            .durability(Durability::TransientLocal)
+            .history(History::KeepLast { depth: 1 });
+        Ok(Outputs {
+            tf: publisher(node, "/tf", stream.clone())?,
+            clock: publisher(node, "/clock", stream)?,
+            diagnostics: publisher(node, "/diagnostics", latched)?,
+            rates,
+            due: Schedules::new(&rates),
+            started: Instant::now(),
+        })
+    }
+
+    /// Wall time since the node started, s.
+    fn wall_s(&self) -> f64 {
+        self.started.elapsed().as_secs_f64()
+    }
+
+    /// After the clock went back (an IPC `reset` or `restore`): everything is due at once.
+    fn restart(&mut self) {
+        self.due = Schedules::new(&self.rates);
+    }
+
+    /// Publish (and record) what is due at node time `t_s`: /clock, the robots' state and
+    /// /tf, body state and markers, /diagnostics. Returns the robots' observations when
+    /// their state was published (for the IPC state streams of paced nodes).
+    fn publish_due(
+        &mut self,
+        t_s: f64,
+        robots: &mut [RobotView<'_>],
+        rec: &mut Recording,
+    ) -> Result<Option<Vec<Observation>>, Box<dyn Error>> {
+        if self.due.clock.due(t_s) {
+            rec.write("/clock", t_s, &convert::clock(t_s));
+            self.clock
+                .publish(convert::clock(t_s))
+                .map_err(|e| format!("/clock: {e:?}"))?;
+        }
+        let mut published = None;
+        if self.due.state.due(t_s) {
+            let mut observations = Vec::with_capacity(robots.len());
+            for (sim, io) in robots.iter() {
+                let o = io.sound_observation(sim)?;
+                io.publish_state(&o, rec)?;
+                observations.push(o);
+            }
+            let transforms = robots
+                .iter()
+                .zip(&observations)
+                .map(|((_, io), o)| convert::base_transform(o, WORLD_FRAME, &io.namespace))
+                .collect();
+            let message = TFMessage { transforms };
+            rec.write("/tf", t_s, &message);
+            self.tf
+                .publish(message)
+                .map_err(|e| format!("/tf: {e:?}"))?;
+            published = Some(observations);
+        }
+        if self.due.body.due(t_s) {
+            for (sim, io) in robots.iter() {
+                io.publish_body(sim, rec)?;
+            }
+        }
+        if self.due.diagnostics.due(t_s) {
+            let wall = self.wall_s();
+            let mut status: Vec<DiagnosticStatus> = robots
+                .iter_mut()
+                .map(|(sim, io)| io.status(sim, wall))
+                .collect();
+            status.extend(rec.status());
+            let message = DiagnosticArray {
+                header: convert::header(t_s, ""),
+                status,
+            };
+            rec.write("/diagnostics", t_s, &message);
+            self.diagnostics
+                .publish(message)
+                .map_err(|e| format!("/diagnostics: {e:?}"))?;
+        }
+        Ok(published)
+    }
+}
+
+/// A robot of a lockstep node as its IPC endpoint drives it: every call first applies the
+/// commands that arrived on the robot's ROS topics, then the call's own; while a call
+/// advances, the node publishes and records at sim-time rates after every mechanics step.
+struct Stepped<'a> {
+    robot: &'a mut Robot,
+    outputs: &'a mut Outputs,
+    rec: &'a mut Recording,
+    /// The first publishing failure (the node stops after the call).
+    fatal: &'a mut Option<Box<dyn Error>>,
+}
+
+impl Stepped<'_> {
+    /// After a jump of the clock (reset, restore): publish the new state at once.
+    fn jumped(&mut self) {
+        self.outputs.restart();
+        let (sim, io) = self.robot.view();
+        if self.fatal.is_none()
+            && let Err(e) = self
+                .outputs
+                .publish_due(sim.time_s(), &mut [(sim, io)], self.rec)
+        {
+            *self.fatal = Some(e);
+        }
+    }
+}
+
+impl Served for Stepped<'_> {
+    fn step(&mut self, commands: &[Command], advance: Advance) -> Result<Observation, ServeError> {
+        let Robot { sim, io } = &mut *self.robot;
+        io.take_commands(sim.simulation_mut(), self.rec);
+        let (outputs, rec, fatal) = (&mut *self.outputs, &mut *self.rec, &mut *self.fatal);
+        let result = sim.step_with(commands, advance, |s| {
+            if fatal.is_none()
+                && let Err(e) = outputs.publish_due(s.time_s(), &mut [(s, &mut *io)], rec)
+            {
+                *fatal = Some(e);
+            }
+        });
+        io.count_ipc_step(commands.len(), &result);
+        Ok(result?)
+    }
+
+    fn reset(&mut self) -> Result<Observation, ServeError> {
+        let obs = Lockstep::reset(&mut self.robot.sim)?;
+        self.jumped();
+        Ok(obs)
+    }
+
+    fn snapshot(&mut self) -> Result<Snapshot, ServeError> {
+        Ok(Lockstep::snapshot(&mut self.robot.sim)?)
+    }
+
+    fn restore(&mut self, snapshot: &Snapshot) -> Result<Observation, ServeError> {
+        let obs = Lockstep::restore(&mut self.robot.sim, snapshot)?;
+        self.jumped();
+        Ok(obs)
+    }
+
+    fn observe(&self) -> Observation {
+        self.robot.sim.simulation().observe()
+    }
+}
+
+/// A robot of a paced node as its IPC endpoint sees it: `snapshot` is served, `step`,
+/// `reset` and `restore` are refused (and counted as rejected commands).
+struct Paced<'a> {
+    robot: &'a mut Robot,
+    pacing: Pacing,
+}
+
+impl Paced<'_> {
+    fn refuse(&mut self, call: &str) -> ServeError {
+        let message = format!(
+            "{call} refused: this gelsim node is paced (--rate {}) and advances on the wall \
+             clock; start it with --rate lockstep to step it over IPC (snapshot and the \
+             state stream work here)",
+            self.pacing.flag()
+        );
+        let io = &mut self.robot.io;
+        eprintln!("warning: {}/ipc {call}: {message}", io.namespace);
+        io.commands
+            .count(&format!("ipc {call}"), &Err(message.clone()));
+        ServeError::Refused(message)
+    }
+}
+
+impl Served for Paced<'_> {
+    fn step(&mut self, _: &[Command], _: Advance) -> Result<Observation, ServeError> {
+        Err(self.refuse("step"))
+    }
+
+    fn reset(&mut self) -> Result<Observation, ServeError> {
+        Err(self.refuse("reset"))
+    }
+
+    fn snapshot(&mut self) -> Result<Snapshot, ServeError> {
+        Ok(Lockstep::snapshot(&mut self.robot.sim)?)
+    }
+
+    fn restore(&mut self, _: &Snapshot) -> Result<Observation, ServeError> {
+        Err(self.refuse("restore"))
+    }
+
+    fn observe(&self) -> Observation {
+        self.robot.sim.simulation().observe()
+    }
+}
+
+/// Longest wait of an idle lockstep node for a request, before it looks at its stop flag.
+const LOCKSTEP_IDLE_WAIT: Duration = Duration::from_millis(50);
+
+/// Check a configuration before anything runs.
+fn check(config: &NodeConfig) -> Result<(), Box<dyn Error>> {
+    if config.pacing == Pacing::Lockstep {
+        if config.ipc.is_none() {
+            return Err(
+                "--rate lockstep needs --ipc: the node then advances only when an iceoryx2 \
+                 client calls step"
+                    .into(),
+            );
+        }
+        if config.robots.len() != 1 {
+            return Err(format!(
+                "--rate lockstep runs one robot, {} scenes given: /clock is one sim time for \
+                 the node, and robots stepped by separate clients would each have their own; \
+                 run one `gelsim node --rate lockstep --ipc` per robot (each on its own \
+                 --domain-id)",
+                config.robots.len()
+            )
+            .into());
+        }
+    }
+    Ok(())
+}
+
+/// Open the IPC endpoint of each robot (first thing: a second node or server on the same
+/// names fails here, before anything runs).
+fn open_endpoints(config: &NodeConfig, sims: &[LocalSim]) -> Result<Vec<Endpoint>, Box<dyn Error>> {
+    let Some(ipc) = &config.ipc else {
+        return Ok(Vec::new());
+    };
+    // iceoryx2 logs its own view of every failure; the error returned says what it means.
+    iceoryx2::prelude::set_log_level_from_env_or(iceoryx2::prelude::LogLevel::Fatal);
+    let mut endpoints = Vec::with_capacity(sims.len());
+    for (sim, (_, ns)) in sims.iter().zip(&config.robots) {
+        let names = ServiceNames::new(&ipc.prefix, ns)?;
+        let endpoint = Endpoint::open(names, ipc.max_snapshots, &sim.simulation().observe())?;
+        if endpoint.cleaned_dead_nodes() > 0 {
+            eprintln!(
+                "removed the stale resources of {} dead node(s)",
+                endpoint.cleaned_dead_nodes()
+            );
+        }
+        eprintln!(
+            "robot {ns}: serving {}/{{step,reset,snapshot,restore,state}} over iceoryx2{}",
+            endpoint.names().root(),
+            if config.pacing == Pacing::Lockstep {
+                ""
+            } else {
+                " (paced: step, reset and restore are refused)"
+            }
+        );
+        endpoints.push(endpoint);
+    }
+    Ok(endpoints)
+}
+
 /// Run the node until the duration is reached or SIGINT, SIGTERM or SIGHUP arrives (a
 /// signal is the normal end: the recording is finished and the node returns `Ok`).
 pub fn run(config: &NodeConfig) -> Result<(), Box<dyn Error>> {
-    // The recording file is created first: an unwritable path fails before anything runs.
+    check(config)?;
+    let sims = config
+        .robots
+        .iter()
+        .map(|(scene, _)| Simulation::from_scene_for(scene, Drive::Commanded).map(LocalSim::new))
+        .collect::<Result<Vec<_>, _>>()?;
+    let mut endpoints = open_endpoints(config, &sims)?;
+    // The recording file is created next: an unwritable path fails before anything runs.
     let mut rec = match &config.record {
         RecordTo::Off => None,
         RecordTo::File(path) => Some(Recorder::create(path)?),
@@ -419,11 +778,13 @@ pub fn run(config: &NodeConfig) -> Result<(), Box<dyn Error>> {
     let mut node = context.new_node(NodeName::new("/", "gelsim")?, NodeOptions::new())?;
     let spinner = node.spinner()?;
     std::thread::spawn(move || futures::executor::block_on(spinner.spin()));
-    let mut robots = config
-        .robots
-        .iter()
-        .map(|(scene, ns)| Robot::new(&mut node, scene, ns))
-        .collect::<Result<Vec<_>, _>>()?;
+    let mut robots = Vec::with_capacity(sims.len());
+    for (sim, (_, ns)) in sims.into_iter().zip(&config.robots) {
+        robots.push(Robot {
+            sim,
+            io: RobotIo::new(&mut node, ns)?,
+        });
+    }
     if let Some(rec) = &mut rec {
         let rates = record::Rates {
             state_hz: config.rates.state_hz,
@@ -440,119 +801,51 @@ pub fn run(config: &NodeConfig) -> Result<(), Box<dyn Error>> {
             rec.attach(&name, "application/yaml", 0.0, scene.to_yaml().as_bytes())?;
             rec.metadata(
                 "gelsim",
-                record::run_metadata(scene, None, &r.sim, ns, &rates),
+                record::run_metadata(scene, None, r.sim.simulation(), ns, &rates),
             )?;
-            r.recording = Some(RobotRecording::new(rec, ns, &rates)?);
+            r.io.recording = Some(RobotRecording::new(rec, ns, &rates)?);
         }
         // Everything so far on disk: a full disk fails here, before the simulation.
         rec.flush()?;
     }
     let mut rec = rec.map_or(Recording::Off, |r| Recording::On(Box::new(r)));
-    let stream = QosProfile::publisher_default()
-        .reliability_reliable(WhenFull::DEFAULT)
-        .durability(Durability::Volatile)
-        .history(History::KeepLast { depth: 10 });
-    let latched = stream
-        .clone()
-        .durability(Durability::TransientLocal)
-        .history(History::KeepLast { depth: 1 });
-    let tf: Publisher<TFMessage> = publisher(&mut node, "/tf", stream.clone())?;
-    let clock: Publisher<Clock> = publisher(&mut node, "/clock", stream)?;
-    let diagnostics: Publisher<DiagnosticArray> = publisher(&mut node, "/diagnostics", latched)?;
+    let mut outputs = Outputs::new(&mut node, config.rates)?;
     for (scene, ns) in &config.robots {
         eprintln!("robot {ns}: scene \"{}\"; sub-models:", scene.name);
     }
     for r in &robots {
-        eprint!("{}", r.sim.submodels());
+        eprint!("{}", r.sim.simulation().submodels());
     }
-    // The node ticks at the smallest robot step; a robot with a longer step advances
-    // whenever its next step ends by the tick, so its stamps may lead /clock by up to half
-    // its step unless the steps are integer multiples of each other.
-    let dt = robots
-        .iter()
-        .map(|r| r.sim.dt_s())
-        .fold(f64::INFINITY, f64::min);
-    let (mut state, mut body, mut clock_due, mut diag) = (
-        Every::new(config.rates.state_hz),
-        Every::new(config.rates.body_hz),
-        Every::new(config.rates.clock_hz),
-        Every::new(config.rates.diagnostics_hz),
-    );
-    let started = Instant::now();
-    let mut t = 0.0;
-    let mut last_line = Instant::now();
-    loop {
-        if clock_due.due(t) {
-            rec.write("/clock", t, &convert::clock(t));
-            clock
-                .publish(convert::clock(t))
-                .map_err(|e| format!("/clock: {e:?}"))?;
-        }
-        if state.due(t) {
-            for r in &robots {
-                r.publish_state(&mut rec)?;
+    let outcome = if config.pacing == Pacing::Lockstep {
+        run_lockstep(
+            config,
+            &mut robots[0],
+            &mut endpoints[0],
+            &mut outputs,
+            &mut rec,
+            &stop,
+        )
+    } else {
+        run_paced(
+            config,
+            &mut robots,
+            &mut endpoints,
+            &mut outputs,
+            &mut rec,
+            &stop,
+        )
+    };
+    let t = match outcome {
+        Ok(t) => t,
+        Err(e) => {
+            // The recording is finished, holding everything up to the last sound state.
+            if let Recording::On(rec) = std::mem::replace(&mut rec, Recording::Off) {
+                rec.finish()?;
             }
-            let transforms = robots
-                .iter()
-                .map(|r| convert::base_transform(&r.sim.observe(), WORLD_FRAME, &r.namespace))
-                .collect();
-            let message = TFMessage { transforms };
-            rec.write("/tf", t, &message);
-            tf.publish(message).map_err(|e| format!("/tf: {e:?}"))?;
+            return Err(e);
         }
-        if body.due(t) {
-            for r in &robots {
-                r.publish_body(&mut rec)?;
-            }
-        }
-        let wall = started.elapsed().as_secs_f64();
-        if diag.due(t) {
-            let mut status: Vec<DiagnosticStatus> =
-                robots.iter_mut().map(|r| r.status(wall)).collect();
-            status.extend(rec.status());
-            let message = DiagnosticArray {
-                header: convert::header(t, ""),
-                status,
-            };
-            rec.write("/diagnostics", t, &message);
-            diagnostics
-                .publish(message)
-                .map_err(|e| format!("/diagnostics: {e:?}"))?;
-        }
-        if last_line.elapsed() >= Duration::from_secs(5) {
-            last_line = Instant::now();
-            eprintln!(
-                "t = {t:.1} s sim, real-time factor {:.2}",
-                t / wall.max(1e-9)
-            );
-        }
-        if stop.load(Ordering::SeqCst) || config.duration_s.is_some_and(|d| t + 0.5 * dt >= d) {
-            break;
-        }
-        for r in &mut robots {
-            r.take_commands(&mut rec);
-        }
-        t += dt;
-        for r in &mut robots {
-            while r.sim.time_s() + 0.5 * r.sim.dt_s() <= t {
-                if let Err(e) = r.sim.step() {
-                    // A diverged robot stops the node; the recording is finished, holding
-                    // everything up to the last sound state.
-                    if let Recording::On(rec) = std::mem::replace(&mut rec, Recording::Off) {
-                        rec.finish()?;
-                    }
-                    return Err(format!("robot {}: {e}", r.namespace).into());
-                }
-            }
-        }
-        if let Pacing::RealTime(factor) = config.pacing {
-            let target = Duration::from_secs_f64(t / factor);
-            if let Some(wait) = target.checked_sub(started.elapsed()) {
-                std::thread::sleep(wait);
-            }
-        }
-    }
-    let wall = started.elapsed().as_secs_f64();
+    };
+    let wall = outputs.wall_s();
     eprintln!(
         "stopped at t = {t:.3} s sim after {wall:.3} s wall (real-time factor {:.2})",
         t / wall.max(1e-9)
@@ -560,7 +853,7 @@ pub fn run(config: &NodeConfig) -> Result<(), Box<dyn Error>> {
     for r in &robots {
         eprintln!(
             "robot {}: {} command(s) accepted, {} rejected",
-            r.namespace, r.commands.accepted, r.commands.rejected
+            r.io.namespace, r.io.commands.accepted, r.io.commands.rejected
         );
     }
     match rec {
@@ -579,6 +872,116 @@ pub fn run(config: &NodeConfig) -> Result<(), Box<dyn Error>> {
             "{error} at t = {at_s:.3} s sim; the simulation ran on without recording"
         )
         .into()),
+    }
+}
+
+/// A status line every 5 s of wall time.
+struct Progress(Instant);
+
+impl Progress {
+    fn line(&mut self, t_s: f64, wall_s: f64) {
+        if self.0.elapsed() >= Duration::from_secs(5) {
+            self.0 = Instant::now();
+            eprintln!(
+                "t = {t_s:.1} s sim, real-time factor {:.2}",
+                t_s / wall_s.max(1e-9)
+            );
+        }
+    }
+}
+
+/// The paced loop: advance on the wall clock (or as fast as possible), answering IPC
+/// requests (snapshot only) every tick; returns the sim time reached, s.
+fn run_paced(
+    config: &NodeConfig,
+    robots: &mut [Robot],
+    endpoints: &mut [Endpoint],
+    outputs: &mut Outputs,
+    rec: &mut Recording,
+    stop: &AtomicBool,
+) -> Result<f64, Box<dyn Error>> {
+    // The node ticks at the smallest robot step; a robot with a longer step advances
+    // whenever its next step ends by the tick, so its stamps may lead /clock by up to half
+    // its step unless the steps are integer multiples of each other.
+    let dt = robots
+        .iter()
+        .map(|r| r.sim.simulation().dt_s())
+        .fold(f64::INFINITY, f64::min);
+    let mut t = 0.0;
+    let mut progress = Progress(Instant::now());
+    loop {
+        let mut views: Vec<RobotView<'_>> = robots.iter_mut().map(Robot::view).collect();
+        if let Some(observations) = outputs.publish_due(t, &mut views, rec)? {
+            for (endpoint, o) in endpoints.iter_mut().zip(&observations) {
+                endpoint.publish_state(o);
+            }
+        }
+        progress.line(t, outputs.wall_s());
+        if stop.load(Ordering::SeqCst) || config.duration_s.is_some_and(|d| t + 0.5 * dt >= d) {
+            return Ok(t);
+        }
+        for r in robots.iter_mut() {
+            r.io.take_commands(r.sim.simulation_mut(), rec);
+        }
+        for (robot, endpoint) in robots.iter_mut().zip(endpoints.iter_mut()) {
+            let pacing = config.pacing;
+            endpoint.poll(&mut Paced { robot, pacing });
+        }
+        t += dt;
+        for r in robots.iter_mut() {
+            let sim = r.sim.simulation_mut();
+            while sim.time_s() + 0.5 * sim.dt_s() <= t {
+                // A diverged robot stops the node.
+                sim.step()
+                    .map_err(|e| format!("robot {}: {e}", r.io.namespace))?;
+            }
+        }
+        if let Pacing::RealTime(factor) = config.pacing {
+            let target = Duration::from_secs_f64(t / factor);
+            if let Some(wait) = target.checked_sub(outputs.started.elapsed()) {
+                std::thread::sleep(wait);
+            }
+        }
+    }
+}
+
+/// The lockstep loop: the robot advances only in the calls of IPC clients (publishing as
+/// it goes); returns the sim time reached, s. A diverged robot fails its call and the node
+/// goes on serving (a client can reset or restore).
+fn run_lockstep(
+    config: &NodeConfig,
+    robot: &mut Robot,
+    endpoint: &mut Endpoint,
+    outputs: &mut Outputs,
+    rec: &mut Recording,
+    stop: &AtomicBool,
+) -> Result<f64, Box<dyn Error>> {
+    {
+        // The initial state, as a paced node publishes it.
+        let (sim, io) = robot.view();
+        outputs.publish_due(sim.time_s(), &mut [(sim, io)], rec)?;
+    }
+    let mut progress = Progress(Instant::now());
+    loop {
+        let (t, dt) = {
+            let sim = robot.sim.simulation();
+            (sim.time_s(), sim.dt_s())
+        };
+        progress.line(t, outputs.wall_s());
+        if stop.load(Ordering::SeqCst) || config.duration_s.is_some_and(|d| t + 0.5 * dt >= d) {
+            return Ok(t);
+        }
+        endpoint.wait(LOCKSTEP_IDLE_WAIT)?;
+        let mut fatal = None;
+        endpoint.poll(&mut Stepped {
+            robot: &mut *robot,
+            outputs: &mut *outputs,
+            rec: &mut *rec,
+            fatal: &mut fatal,
+        });
+        if let Some(e) = fatal {
+            return Err(e);
+        }
     }
 }
 
