@@ -3,34 +3,25 @@
 //! failure behaviour (a killed client, a second server, a killed server's stale resources).
 //! Every test serves under its own prefix (pid + test name), so they run in parallel.
 
+#[path = "common/lockstep.rs"]
+mod lockstep;
+#[path = "common/process.rs"]
+mod process;
+
 use gelsim::ipc::{Client, IpcError};
-use gelsim::scene::{Command, Light, Scene};
-use gelsim::sim::Simulation;
-use gelsim::sim::lockstep::{Advance, LocalSim, Lockstep};
+use gelsim::sim::lockstep::{Advance, Lockstep};
 use gelsim::sim::observation::Observation;
-use gelsim::sim::submodels::Drive;
+use lockstep::{bits, light, local, scene_path, script, snapshot_script};
 use std::io::{BufRead, BufReader, Read};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Child, Command as Process, ExitStatus, Stdio};
 use std::time::{Duration, Instant};
 
 const CONNECT: Duration = Duration::from_secs(120);
 const CHILD_PREFIX_ENV: &str = "GELSIM_IPC_TEST_CHILD_PREFIX";
 
-fn scene_path(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("launch_configs")
-        .join(name)
-}
-
 fn prefix(test: &str) -> String {
     format!("gelsim-test-{}-{test}", std::process::id())
-}
-
-/// The scene built as `gelsim serve` builds it.
-fn local(scene: &str) -> LocalSim {
-    let scene = Scene::load(&scene_path(scene)).unwrap();
-    LocalSim::new(Simulation::from_scene_for(&scene, Drive::Commanded).unwrap())
 }
 
 /// A `gelsim serve` child, stopped with SIGTERM (clean shutdown) when dropped.
@@ -71,67 +62,14 @@ impl Served {
 
 impl Drop for Served {
     fn drop(&mut self) {
-        let Some(child) = &mut self.child else {
-            return;
-        };
-        let _ = Process::new("kill")
-            .args(["-TERM", &child.id().to_string()])
-            .status();
-        let start = Instant::now();
-        while start.elapsed() < Duration::from_secs(10) {
-            if let Ok(Some(_)) = child.try_wait() {
-                return;
-            }
-            std::thread::sleep(Duration::from_millis(20));
+        if let Some(child) = &mut self.child {
+            process::terminate(child);
         }
-        let _ = child.kill();
-        let _ = child.wait();
     }
 }
 
 fn connect(prefix: &str) -> Client {
     Client::connect(prefix, "robot", CONNECT).unwrap()
-}
-
-/// Debug text of an observation: equal strings ⇔ bit-identical f64s (shortest round-trip
-/// formatting, and −0 and 0 differ).
-fn bits(obs: &Observation) -> String {
-    format!("{obs:?}")
-}
-
-fn light(intensity_w_per_m2: f64) -> Command {
-    Command::Light(Light::new(
-        "top",
-        [0.0, 0.0, -1.0],
-        intensity_w_per_m2,
-        None,
-    ))
-}
-
-fn field(yaml: &str) -> Command {
-    Command::Field(serde_norway::from_str(yaml).unwrap())
-}
-
-/// A planner-like script: commands, steps, a duration, observe-only, reset.
-fn script<L: Lockstep>(sim: &mut L) -> Vec<String> {
-    let rotating = field("{kind: rotating, amplitude_t: 0.005, frequency_hz: 2, plane: zx}");
-    let program = field(
-        "{kind: program, repeat: true, steps: [{duration_s: 0.05, field: {kind: constant, \
-         vector_t: [0, 0, 0.004]}}, {duration_s: 0.05, field: {kind: off}}]}",
-    );
-    let calls: Vec<(Vec<Command>, Advance)> = vec![
-        (vec![light(2000.0)], Advance::Steps(5)),
-        (vec![rotating], Advance::Duration(0.1)),
-        (vec![], Advance::Steps(0)),
-        (vec![light(500.0), program], Advance::Steps(12)),
-    ];
-    let mut out = Vec::new();
-    for (commands, advance) in calls {
-        out.push(bits(&sim.step(&commands, advance).unwrap()));
-    }
-    out.push(bits(&sim.reset().unwrap()));
-    out.push(bits(&sim.step(&[], Advance::Steps(3)).unwrap()));
-    out
 }
 
 #[test]
@@ -156,22 +94,6 @@ fn lockstep_matches_in_process_on_a_floor_in_water() {
     let in_process = local.step(&[], Advance::Duration(0.1)).unwrap();
     assert_eq!(bits(&over_ipc), bits(&in_process));
     assert!(over_ipc.arm_span_m.is_some() && over_ipc.limbs.len() == 4);
-}
-
-/// Snapshot after 10 steps, go on, restore, go on again: both continuations and the
-/// restored state are bit-identical, over IPC and in process alike.
-fn snapshot_script<L: Lockstep>(sim: &mut L) -> (String, String, String, String) {
-    let at_snapshot = bits(&sim.step(&[light(3000.0)], Advance::Steps(10)).unwrap());
-    let snapshot = sim.snapshot().unwrap();
-    let drive = field("{kind: oscillating, axis: [0, 0, 1], amplitude_t: 0.01, frequency_hz: 5}");
-    let first = bits(
-        &sim.step(std::slice::from_ref(&drive), Advance::Steps(25))
-            .unwrap(),
-    );
-    sim.reset().unwrap();
-    let restored = bits(&sim.restore(&snapshot).unwrap());
-    let second = bits(&sim.step(&[drive], Advance::Steps(25)).unwrap());
-    (at_snapshot, restored, first, second)
 }
 
 #[test]

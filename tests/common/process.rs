@@ -44,3 +44,21 @@ pub fn finish(mut child: Child, what: &str, limit: Duration) -> ExitStatus {
         std::thread::sleep(Duration::from_millis(50));
     }
 }
+
+/// Stop `child` with SIGTERM (a clean shutdown: a recording is finished, shared memory
+/// released), waiting up to 10 s before SIGKILL; its exit status, if it exited by itself.
+pub fn terminate(child: &mut Child) -> Option<ExitStatus> {
+    let _ = Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status();
+    let start = Instant::now();
+    while start.elapsed() < Duration::from_secs(10) {
+        if let Ok(Some(status)) = child.try_wait() {
+            return Some(status);
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let _ = child.kill();
+    let _ = child.wait();
+    None
+}
