@@ -1,0 +1,136 @@
+//! The node's shared topics (`/tf`, `/clock`, `/diagnostics`) and their schedules.
+
+use super::recording::Recording;
+use super::robot::{RobotView, publisher};
+use super::{PublishRates, WORLD_FRAME};
+use crate::ros::convert;
+use crate::ros::messages::{Clock, DiagnosticArray, DiagnosticStatus, TFMessage};
+use crate::sim::observation::Observation;
+use crate::sim::schedule::Every;
+use ros2_client::{
+    Node, Publisher, QosProfile,
+    qos::{Durability, History, WhenFull},
+};
+use std::error::Error;
+use std::time::Instant;
+
+/// The sim-time instants of everything the node publishes.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Schedules {
+    pub(super) state: Every,
+    pub(super) body: Every,
+    pub(super) clock: Every,
+    pub(super) diagnostics: Every,
+}
+
+impl Schedules {
+    /// Every topic due at the first check.
+    pub(super) fn new(rates: &PublishRates) -> Self {
+        Schedules {
+            state: Every::new(rates.state_hz),
+            body: Every::new(rates.body_hz),
+            clock: Every::new(rates.clock_hz),
+            diagnostics: Every::new(rates.diagnostics_hz),
+        }
+    }
+}
+
+/// The node's shared topics (`/tf`, `/clock`, `/diagnostics`) and what is due when.
+pub(super) struct Outputs {
+    pub(super) tf: Publisher<TFMessage>,
+    pub(super) clock: Publisher<Clock>,
+    pub(super) diagnostics: Publisher<DiagnosticArray>,
+    pub(super) rates: PublishRates,
+    pub(super) due: Schedules,
+    pub(super) started: Instant,
+}
+
+impl Outputs {
+    pub(super) fn new(node: &mut Node, rates: PublishRates) -> Result<Self, Box<dyn Error>> {
+        let stream = QosProfile::publisher_default()
+            .reliability_reliable(WhenFull::DEFAULT)
+            .durability(Durability::Volatile)
+            .history(History::KeepLast { depth: 10 });
+        let latched = stream
+            .clone()
+            .durability(Durability::TransientLocal)
+            .history(History::KeepLast { depth: 1 });
+        Ok(Outputs {
+            tf: publisher(node, "/tf", stream.clone())?,
+            clock: publisher(node, "/clock", stream)?,
+            diagnostics: publisher(node, "/diagnostics", latched)?,
+            rates,
+            due: Schedules::new(&rates),
+            started: Instant::now(),
+        })
+    }
+
+    /// Wall time since the node started, s.
+    pub(super) fn wall_s(&self) -> f64 {
+        self.started.elapsed().as_secs_f64()
+    }
+
+    /// After the clock went back (an IPC `reset` or `restore`): everything is due at once.
+    pub(super) fn restart(&mut self) {
+        self.due = Schedules::new(&self.rates);
+    }
+
+    /// Publish (and record) what is due at node time `t_s`: /clock, the robots' state and
+    /// /tf, body state and markers, /diagnostics. Returns the robots' observations when
+    /// their state was published (for the IPC state streams of paced nodes).
+    pub(super) fn publish_due(
+        &mut self,
+        t_s: f64,
+        robots: &mut [RobotView<'_>],
+        rec: &mut Recording,
+    ) -> Result<Option<Vec<Observation>>, Box<dyn Error>> {
+        if self.due.clock.due(t_s) {
+            rec.write("/clock", t_s, &convert::clock(t_s));
+            self.clock
+                .publish(convert::clock(t_s))
+                .map_err(|e| format!("/clock: {e:?}"))?;
+        }
+        let mut published = None;
+        if self.due.state.due(t_s) {
+            let mut observations = Vec::with_capacity(robots.len());
+            for (sim, io) in robots.iter() {
+                let o = io.sound_observation(sim)?;
+                io.publish_state(&o, rec)?;
+                observations.push(o);
+            }
+            let transforms = robots
+                .iter()
+                .zip(&observations)
+                .map(|((_, io), o)| convert::base_transform(o, WORLD_FRAME, &io.namespace))
+                .collect();
+            let message = TFMessage { transforms };
+            rec.write("/tf", t_s, &message);
+            self.tf
+                .publish(message)
+                .map_err(|e| format!("/tf: {e:?}"))?;
+            published = Some(observations);
+        }
+        if self.due.body.due(t_s) {
+            for (sim, io) in robots.iter() {
+                io.publish_body(sim, rec)?;
+            }
+        }
+        if self.due.diagnostics.due(t_s) {
+            let wall = self.wall_s();
+            let mut status: Vec<DiagnosticStatus> = robots
+                .iter_mut()
+                .map(|(sim, io)| io.status(sim, wall))
+                .collect();
+            status.extend(rec.status());
+            let message = DiagnosticArray {
+                header: convert::header(t_s, ""),
+                status,
+            };
+            rec.write("/diagnostics", t_s, &message);
+            self.diagnostics
+                .publish(message)
+                .map_err(|e| format!("/diagnostics: {e:?}"))?;
+        }
+        Ok(published)
+    }
+}

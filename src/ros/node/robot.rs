@@ -1,0 +1,292 @@
+//! One robot of the node: its simulation, its topics, the commands it takes.
+
+use super::WORLD_FRAME;
+use super::recording::Recording;
+use crate::record::{self, RobotRecording};
+use crate::ros::convert;
+use crate::ros::diagnostics::CommandTally;
+use crate::ros::markers::body_markers;
+use crate::ros::messages::{
+    BodyState, DiagnosticStatus, FieldCommand, LegSpan, LightCommand, MagneticField, MarkerArray,
+    PoseStamped, RosMessage,
+};
+use crate::sim::Simulation;
+use crate::sim::lockstep::{LocalSim, LockstepError};
+use crate::sim::observation::Observation;
+use ros2_client::{
+    MessageTypeName, Name, Node, Publisher, QosProfile, Subscription,
+    qos::{Durability, History, WhenFull},
+};
+use serde::{Serialize, de::DeserializeOwned};
+use std::error::Error;
+
+/// ROS name and type of a topic `name` (absolute, e.g. `/walker1/pose`) carrying `M`.
+pub(super) fn topic_name<M: RosMessage>(
+    name: &str,
+) -> Result<(Name, MessageTypeName), Box<dyn Error>> {
+    let (namespace, base) = match name.rsplit_once('/') {
+        Some(("", base)) => ("/", base),
+        Some((ns, base)) => (ns, base),
+        None => ("/", name),
+    };
+    Ok((
+        Name::new(namespace, base)?,
+        MessageTypeName::new(M::PACKAGE, M::NAME),
+    ))
+}
+
+pub(super) fn publisher<M: RosMessage + Serialize>(
+    node: &mut Node,
+    name: &str,
+    qos: QosProfile,
+) -> Result<Publisher<M>, Box<dyn Error>> {
+    let (name, type_name) = topic_name::<M>(name)?;
+    let topic = node.create_topic(&name, type_name, &qos)?;
+    Ok(node.create_publisher(&topic, Some(qos))?)
+}
+
+pub(super) fn subscription<M: RosMessage + DeserializeOwned + 'static>(
+    node: &mut Node,
+    name: &str,
+) -> Result<Subscription<M>, Box<dyn Error>> {
+    let qos = QosProfile::subscription_default()
+        .reliability_reliable(WhenFull::DEFAULT)
+        .durability(Durability::Volatile)
+        .history(History::KeepLast { depth: 10 });
+    let (name, type_name) = topic_name::<M>(name)?;
+    let topic = node.create_topic(&name, type_name, &qos)?;
+    Ok(node.create_subscription(&topic, Some(qos))?)
+}
+
+/// One robot of the node: its simulation and its topics.
+pub(super) struct Robot {
+    pub(super) sim: LocalSim,
+    pub(super) io: RobotIo,
+}
+
+impl Robot {
+    pub(super) fn view(&mut self) -> RobotView<'_> {
+        (self.sim.simulation(), &mut self.io)
+    }
+}
+
+/// One robot's topics, command statistics and recording bookkeeping (everything but the
+/// simulation, so that it can publish while the simulation steps).
+pub(super) struct RobotIo {
+    pub(super) namespace: String,
+    pub(super) pose: Publisher<PoseStamped>,
+    pub(super) leg_span: Publisher<LegSpan>,
+    pub(super) body_state: Publisher<BodyState>,
+    pub(super) markers: Publisher<MarkerArray>,
+    pub(super) light: Subscription<LightCommand>,
+    pub(super) field: Subscription<FieldCommand>,
+    pub(super) magnetic_field: Subscription<MagneticField>,
+    pub(super) commands: CommandTally,
+    /// Command bookkeeping of the recording, when recording.
+    pub(super) recording: Option<RobotRecording>,
+}
+
+impl RobotIo {
+    pub(super) fn new(node: &mut Node, namespace: &str) -> Result<Self, Box<dyn Error>> {
+        let state = QosProfile::publisher_default()
+            .reliability_reliable(WhenFull::DEFAULT)
+            .durability(Durability::TransientLocal)
+            .history(History::KeepLast { depth: 1 });
+        let topic = |leaf: &str| format!("{namespace}/{leaf}");
+        Ok(RobotIo {
+            namespace: namespace.to_string(),
+            pose: publisher(node, &topic("pose"), state.clone())?,
+            leg_span: publisher(node, &topic("leg_span"), state.clone())?,
+            body_state: publisher(node, &topic("body_state"), state.clone())?,
+            markers: publisher(node, &topic("markers"), state)?,
+            light: subscription(node, &topic("light"))?,
+            field: subscription(node, &topic("field"))?,
+            magnetic_field: subscription(node, &topic("magnetic_field"))?,
+            commands: CommandTally::default(),
+            recording: None,
+        })
+    }
+
+    /// `<ns>/base_link` (a TF frame id).
+    pub(super) fn base_frame(&self) -> String {
+        convert::base_link_frame(&self.namespace)
+    }
+
+    /// Apply to `sim` every command that has arrived; count and report the rejected ones
+    /// (and record each with its outcome).
+    pub(super) fn take_commands(&mut self, sim: &mut Simulation, rec: &mut Recording) {
+        let t = sim.time_s();
+        let mut outcomes = Vec::new();
+        {
+            let sim: &Simulation = sim;
+            let recording = &mut self.recording;
+            take(
+                &self.light,
+                "light",
+                t,
+                rec,
+                recording,
+                &mut outcomes,
+                |m| {
+                    convert::light_command(m, sim.light_direction(&m.source))
+                        .map_err(|e| e.to_string())
+                },
+            );
+            take(
+                &self.field,
+                "field",
+                t,
+                rec,
+                recording,
+                &mut outcomes,
+                |m| convert::field_command(m).map_err(|e| e.to_string()),
+            );
+            take(
+                &self.magnetic_field,
+                "magnetic_field",
+                t,
+                rec,
+                recording,
+                &mut outcomes,
+                |m| Ok(convert::magnetic_field_command(m)),
+            );
+        }
+        for (topic, had_input, outcome) in outcomes {
+            let result = outcome.and_then(|command| sim.apply(command).map_err(|e| e.to_string()));
+            if let Some(r) = self.recording.as_mut() {
+                rec.with(t, |rec| {
+                    r.command_outcome(rec, t, topic, had_input, &result)
+                });
+            }
+            self.commands.count(topic, &result);
+            if let Err(reason) = &result {
+                eprintln!(
+                    "warning: {}/{topic}: command rejected: {reason}",
+                    self.namespace
+                );
+            }
+        }
+    }
+
+    /// Count the commands of an IPC `step` call by its result (those before a rejected
+    /// one were applied), warning of a rejection.
+    pub(super) fn count_ipc_step(
+        &mut self,
+        commands: usize,
+        result: &Result<Observation, LockstepError>,
+    ) {
+        let applied = match result {
+            Err(LockstepError::Command { index, .. }) => *index,
+            _ => commands,
+        };
+        for _ in 0..applied {
+            self.commands.count("ipc step", &Ok(()));
+        }
+        if let Err(LockstepError::Command { index, source }) = result {
+            let reason = format!("command {index} rejected: {source}");
+            eprintln!("warning: {}/ipc step: {reason}", self.namespace);
+            self.commands.count("ipc step", &Err(reason));
+        }
+    }
+
+    /// The observation of `sim` to publish; an error if any of it is not finite (nothing
+    /// is then published or recorded).
+    pub(super) fn sound_observation(
+        &self,
+        sim: &Simulation,
+    ) -> Result<Observation, Box<dyn Error>> {
+        let o = sim.observe();
+        match o.first_non_finite() {
+            None => Ok(o),
+            Some(field) => Err(format!(
+                "robot {}: not published at t = {} s: {field} is not finite",
+                self.namespace, o.time_s
+            )
+            .into()),
+        }
+    }
+
+    pub(super) fn publish_state(
+        &self,
+        o: &Observation,
+        rec: &mut Recording,
+    ) -> Result<(), Box<dyn Error>> {
+        let ns = &self.namespace;
+        let pose = convert::pose_stamped(o, WORLD_FRAME);
+        let span = convert::leg_span(o, &self.base_frame());
+        rec.write(&record::topic(ns, "pose"), o.time_s, &pose);
+        rec.write(&record::topic(ns, "leg_span"), o.time_s, &span);
+        // Not published (the node's field input is `<ns>/magnetic_field`), but recorded
+        // so that a node recording holds what a `gelsim run` recording does.
+        rec.write(
+            &record::topic(ns, "applied_field"),
+            o.time_s,
+            &convert::magnetic_field(o, WORLD_FRAME),
+        );
+        self.pose
+            .publish(pose)
+            .map_err(|e| format!("{}/pose: {e:?}", self.namespace))?;
+        self.leg_span
+            .publish(span)
+            .map_err(|e| format!("{}/leg_span: {e:?}", self.namespace))?;
+        Ok(())
+    }
+
+    pub(super) fn publish_body(
+        &self,
+        sim: &Simulation,
+        rec: &mut Recording,
+    ) -> Result<(), Box<dyn Error>> {
+        let o = self.sound_observation(sim)?;
+        let ns = &self.namespace;
+        let state = convert::body_state(&o, WORLD_FRAME);
+        let header = convert::header(o.time_s, WORLD_FRAME);
+        let markers = body_markers(sim, &self.namespace, &header);
+        rec.write(&record::topic(ns, "body_state"), o.time_s, &state);
+        rec.write(&record::topic(ns, "markers"), o.time_s, &markers);
+        self.body_state
+            .publish(state)
+            .map_err(|e| format!("{}/body_state: {e:?}", self.namespace))?;
+        self.markers
+            .publish(markers)
+            .map_err(|e| format!("{}/markers: {e:?}", self.namespace))?;
+        Ok(())
+    }
+
+    /// Diagnostics of this robot (WARN while commands were rejected since the last report).
+    pub(super) fn status(&mut self, sim: &Simulation, wall_s: f64) -> DiagnosticStatus {
+        self.commands.status(&self.namespace, sim, wall_s)
+    }
+}
+
+/// Take every sample waiting on `sub`, recording it (when recording) and converting it
+/// with `to_command`; a sample that does not even deserialise is a rejected command too
+/// (with no input recorded).
+#[allow(clippy::too_many_arguments)]
+pub(super) fn take<M: RosMessage + 'static, F>(
+    sub: &Subscription<M>,
+    leaf: &'static str,
+    time_s: f64,
+    rec: &mut Recording,
+    recording: &mut Option<RobotRecording>,
+    out: &mut Vec<(&'static str, bool, Result<crate::scene::Command, String>)>,
+    to_command: F,
+) where
+    F: Fn(&M) -> Result<crate::scene::Command, String>,
+{
+    loop {
+        match sub.take() {
+            Ok(Some((msg, _info))) => {
+                if let Some(r) = recording.as_mut() {
+                    rec.with(time_s, |rec| r.command_input(rec, time_s, leaf, &msg));
+                }
+                out.push((leaf, true, to_command(&msg)));
+            }
+            Ok(None) => break,
+            Err(e) => out.push((leaf, false, Err(format!("malformed sample: {e:?}")))),
+        }
+    }
+}
+
+/// A robot as the publishing sees it: its simulation, its topics.
+pub(super) type RobotView<'a> = (&'a Simulation, &'a mut RobotIo);
