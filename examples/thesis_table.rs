@@ -137,6 +137,9 @@ fn gaits_over_field_grid(magnetization_a_per_m: Option<f64>) -> Vec<Gait> {
     })
 }
 
+/// Pre-exposure intensities of the lit walker, mW/cm² (the steps of fig. 4.4E–F).
+const INTENSITIES_MW_PER_CM2: [f64; 4] = [48.0, 96.0, 144.0, 192.0];
+
 /// Walker magnetizations of the second table, A/m: the preset's and two above it.
 const MAGNETIZATIONS_A_PER_M: [f64; 3] = [30.0, 40.0, 50.0];
 
@@ -172,6 +175,21 @@ fn main() {
         .iter()
         .map(|g| g.velocity)
         .collect();
+    let by_light: Vec<[f64; 3]> = thread::scope(|s| {
+        let jobs: Vec<_> = INTENSITIES_MW_PER_CM2
+            .iter()
+            .map(|i| {
+                s.spawn(move || {
+                    let edit = (
+                        "intensity_mw_per_cm2: 96",
+                        format!("intensity_mw_per_cm2: {i}"),
+                    );
+                    walker_velocity(&scene("walker_floor_lit", &[edit]))
+                })
+            })
+            .collect();
+        jobs.into_iter().map(|j| j.join().unwrap()).collect()
+    });
     let (dark, up, down, turns, swim) = thread::scope(|s| {
         let dark = s.spawn(|| walker_velocity(&scene("walker_floor_dark", &[])));
         let up = s.spawn(|| walker_velocity(&scene("walker_incline_up", &[])));
@@ -196,6 +214,12 @@ fn main() {
         println!(
             "| lit walker, {:.1} mT, {f} Hz (`walker_floor_lit`) | {} mm/s | 0.7–2 mm/s over this grid, rising with f and B (fig. 4.2F) |",
             1e3 * b,
+            mm_s(v[0])
+        );
+    }
+    for (i, v) in INTENSITIES_MW_PER_CM2.iter().zip(&by_light) {
+        println!(
+            "| lit walker pre-exposed at {i} mW/cm², 14.5 mT, 0.7 Hz (`walker_floor_lit`) | {} mm/s | bends and walks faster with more light: 0.7 mm/s after 10 min at 96 mW/cm², 1.2 mm/s after 48→192 mW/cm² in steps (fig. 4.4D–F) |",
             mm_s(v[0])
         );
     }
