@@ -48,18 +48,49 @@ impl LayerGrid {
 
     /// `layers` layers growing geometrically from `first_layer_m` (m) at the top face,
     /// with the ratio chosen so that they sum to `thickness_m` (the bottom face is exactly
-    /// h). Falls back to [`LayerGrid::uniform`] when layers · first ≥ h.
+    /// h). Falls back to [`LayerGrid::uniform`] when layers · first ≥ h. Fine only at the
+    /// top face: a sheet lit on its bottom face needs [`LayerGrid::graded_both_faces`].
     ///
     /// # Panics
     /// If `thickness_m` ≤ 0, `first_layer_m` ≤ 0 or `layers` = 0.
     pub fn graded(thickness_m: f64, layers: usize, first_layer_m: f64) -> Self {
+        Self::geometric(thickness_m, layers, first_layer_m, |k| k)
+    }
+
+    /// `layers` layers growing geometrically from `first_layer_m` (m) at BOTH faces
+    /// toward the middle (layer k has first · q^min(k, n−1−k)), the ratio chosen so that
+    /// they sum to `thickness_m`. Either face may be the lit one (a body that turns over,
+    /// or light from below), and the bleaching layer at a lit face is a few penetration
+    /// depths thin, so both faces need the fine layers. Falls back to
+    /// [`LayerGrid::uniform`] when layers · first ≥ h.
+    ///
+    /// # Panics
+    /// If `thickness_m` ≤ 0, `first_layer_m` ≤ 0 or `layers` = 0.
+    pub fn graded_both_faces(thickness_m: f64, layers: usize, first_layer_m: f64) -> Self {
+        Self::geometric(thickness_m, layers, first_layer_m, |k| {
+            k.min(layers - 1 - k)
+        })
+    }
+
+    /// Layer k of thickness first · q^power(k), q chosen so that the layers sum to h;
+    /// `power` is 0 for at least one layer and at most n − 1.
+    fn geometric(
+        thickness_m: f64,
+        layers: usize,
+        first_layer_m: f64,
+        power: impl Fn(usize) -> usize,
+    ) -> Self {
         assert!(first_layer_m > 0.0, "first layer must be positive");
-        if layers as f64 * first_layer_m >= thickness_m {
+        // Without a growing layer (one layer, or two that are both first layers) the
+        // layers cannot sum to h unless they are uniform.
+        if layers as f64 * first_layer_m >= thickness_m || (0..layers).all(|k| power(k) == 0) {
             return Self::uniform(thickness_m, layers);
         }
-        // first · Σ_{k<n} q^k grows with q, is below h at q = 1 and reaches h by
-        // q = h/first (n ≥ 2 here, since n·first < h), so bisection finds the ratio.
-        let total = |q: f64| first_layer_m * (0..layers).map(|k| q.powi(k as i32)).sum::<f64>();
+        // first · Σ_k q^power(k) grows with q, is below h at q = 1 and reaches h by
+        // q = h/first (the largest power is ≥ 1 and at most n − 1), so bisection finds
+        // the ratio.
+        let total =
+            |q: f64| first_layer_m * (0..layers).map(|k| q.powi(power(k) as i32)).sum::<f64>();
         let (mut lo, mut hi) = (0.0, thickness_m.ln() - first_layer_m.ln());
         for _ in 0..GROWTH_BISECTIONS {
             let mid = 0.5 * (lo + hi);
@@ -74,7 +105,7 @@ impl LayerGrid {
         faces.push(0.0);
         let mut depth = 0.0;
         for k in 0..layers {
-            depth += first_layer_m * q.powi(k as i32);
+            depth += first_layer_m * q.powi(power(k) as i32);
             faces.push(depth);
         }
         // Remove the bisection residual so that the bottom face sits exactly at h.
@@ -166,5 +197,27 @@ mod tests {
                 .iter()
                 .all(|d| (d - 1e-4).abs() < 1e-18)
         );
+    }
+
+    #[test]
+    fn two_sided_grid_is_fine_at_both_faces_and_symmetric() {
+        assert_eq!(
+            LayerGrid::graded_both_faces(0.5e-3, 2, 1e-6),
+            LayerGrid::uniform(0.5e-3, 2)
+        );
+        for layers in [3, 7, 40, 41] {
+            let grid = LayerGrid::graded_both_faces(0.5e-3, layers, 1e-6);
+            let dz = grid.thicknesses_m();
+            assert_eq!(grid.thickness_m(), 0.5e-3);
+            assert!((dz.iter().sum::<f64>() / 0.5e-3 - 1.0).abs() < 1e-12);
+            assert!((dz[0] / 1e-6 - 1.0).abs() < 1e-9, "{}", dz[0]);
+            for k in 0..layers {
+                // Mirror images up to the rounding of the face differences.
+                assert!((dz[k] / dz[layers - 1 - k] - 1.0).abs() < 1e-9, "layer {k}");
+            }
+            for w in dz[..layers / 2].windows(2) {
+                assert!(w[1] > w[0]);
+            }
+        }
     }
 }

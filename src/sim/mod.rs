@@ -130,7 +130,7 @@ impl Simulation {
         let flat_rest = vec![RestShapeState::flat(); n];
         let floor = scene.environment.floor.as_ref();
         let mut chemistry = submodels.photochemistry.active.then(|| {
-            let grid = LayerGrid::graded(
+            let grid = LayerGrid::graded_both_faces(
                 scene.robot.thickness_m(),
                 scene.solver.chemistry_layers as usize,
                 scene.solver.first_layer_m,
