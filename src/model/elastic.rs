@@ -118,30 +118,32 @@ pub fn evaluate_joint(
     if !derivatives {
         return eval;
     }
-    let ft = parent.frame.inverse().to_rotation_matrix().into_inner();
-    let d_world = child.point_m - parent.point_m;
-    // Jacobians of (θ, d) with respect to [δx, δφ] of each side (3×6 each).
-    let jl_inv_ft = left_jacobian_inverse(&theta) * ft;
-    let mut j_theta_c = nalgebra::Matrix3x6::zeros();
-    j_theta_c.fixed_view_mut::<3, 3>(0, 3).copy_from(&jl_inv_ft);
-    let j_theta_p = -j_theta_c;
-    let mut j_gap_c = nalgebra::Matrix3x6::zeros();
-    j_gap_c.fixed_view_mut::<3, 3>(0, 0).copy_from(&ft);
-    j_gap_c
-        .fixed_view_mut::<3, 3>(0, 3)
-        .copy_from(&(-ft * skew(&child.arm_m)));
-    let mut j_gap_p = nalgebra::Matrix3x6::zeros();
-    j_gap_p.fixed_view_mut::<3, 3>(0, 0).copy_from(&(-ft));
-    j_gap_p
-        .fixed_view_mut::<3, 3>(0, 3)
-        .copy_from(&(ft * (skew(&parent.arm_m) + skew(&d_world))));
+    // The Jacobians of (θ, d) with respect to [δx, δφ] of each side are
+    //   θ: child [0, A], parent [0, −A] with A = J_l⁻¹(θ) Fᵀ;
+    //   d: child Fᵀ[I, −[a_c]×], parent −Fᵀ[I, −[b]×] with b = a_p + (p_c − p_p).
+    // Their products with K are formed block by block (the zero and identity blocks
+    // make the dense 6×3·3×3·3×6 products mostly multiplications by zero): with the
+    // world gap stiffness S = F K_d Fᵀ, T = Aᵀ K_θ A and [a]×ᵀ = −[a]×,
+    //   H_cc = [[S, −S[a_c]], [[a_c]S, T − [a_c]S[a_c]]],
+    //   H_pp = [[S, −S[b]], [[b]S, T − [b]S[b]]],
+    //   H_cp = [[−S, S[b]], [−[a_c]S, [a_c]S[b] − T]].
+    let f = parent.frame.to_rotation_matrix().into_inner();
+    let a = left_jacobian_inverse(&theta) * f.transpose();
     let moment = k_theta * e_theta;
     let force = k_gap * e_gap;
-    eval.grad_child = j_theta_c.transpose() * moment + j_gap_c.transpose() * force;
-    eval.grad_parent = j_theta_p.transpose() * moment + j_gap_p.transpose() * force;
-    eval.h_cc = j_theta_c.transpose() * k_theta * j_theta_c + j_gap_c.transpose() * k_gap * j_gap_c;
-    eval.h_pp = j_theta_p.transpose() * k_theta * j_theta_p + j_gap_p.transpose() * k_gap * j_gap_p;
-    eval.h_cp = j_theta_c.transpose() * k_theta * j_theta_p + j_gap_c.transpose() * k_gap * j_gap_p;
+    let f_world = f * force;
+    let b = parent.arm_m + (child.point_m - parent.point_m);
+    let torque = a.transpose() * moment;
+    eval.grad_child = stack(&f_world, &(torque + child.arm_m.cross(&f_world)));
+    eval.grad_parent = stack(&-f_world, &(-torque - b.cross(&f_world)));
+    let s_world = f * k_gap * f.transpose();
+    let t = a.transpose() * k_theta * a;
+    let (skew_c, skew_b) = (skew(&child.arm_m), skew(&b));
+    let (c_s, b_s) = (skew_c * s_world, skew_b * s_world);
+    let (s_c, s_b) = (c_s.transpose(), b_s.transpose());
+    eval.h_cc = blocks(&s_world, &s_c, &c_s, &(t - c_s * skew_c));
+    eval.h_pp = blocks(&s_world, &s_b, &b_s, &(t - b_s * skew_b));
+    eval.h_cp = blocks(&-s_world, &-s_b, &-c_s, &(c_s * skew_b - t));
     // Geometric stiffness of the lever arms under the joint force f (world): the gap
     // contains +R_c a_c and −R_p a_p, so E gains f·(exp(δφ) r) terms at second order.
     let f_world = parent.frame * force;
@@ -154,6 +156,26 @@ pub fn evaluate_joint(
     add_rot(&mut eval.h_cc, arm_c);
     add_rot(&mut eval.h_pp, -arm_p);
     eval
+}
+
+/// [translation; rotation] 6-vector.
+fn stack(top: &Vector3<f64>, bottom: &Vector3<f64>) -> Vector6<f64> {
+    Vector6::new(top.x, top.y, top.z, bottom.x, bottom.y, bottom.z)
+}
+
+/// 6×6 matrix [[tt, tr], [rt, rr]] of 3×3 blocks.
+fn blocks(
+    tt: &Matrix3<f64>,
+    tr: &Matrix3<f64>,
+    rt: &Matrix3<f64>,
+    rr: &Matrix3<f64>,
+) -> Matrix6<f64> {
+    let mut m = Matrix6::zeros();
+    m.fixed_view_mut::<3, 3>(0, 0).copy_from(tt);
+    m.fixed_view_mut::<3, 3>(0, 3).copy_from(tr);
+    m.fixed_view_mut::<3, 3>(3, 0).copy_from(rt);
+    m.fixed_view_mut::<3, 3>(3, 3).copy_from(rr);
+    m
 }
 
 #[cfg(test)]
@@ -264,5 +286,63 @@ mod tests {
         // Stationary point of 2(θ+0.1)² + 5·2(θ−0.2)² about y: θ = (−0.1 + 5·0.2)/6.
         assert!((s.rest_rotation.y - (-0.1 + 1.0) / 6.0).abs() < 1e-15);
         assert!((s.rotational_stiffness.y - 12.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn hessian_blocks_are_the_gauss_newton_products() {
+        // Jᵀ K J from the dense Jacobians of θ and d (see evaluate_joint), at a pose with
+        // lever arms, bend, twist and a gap.
+        let spring = JointSpring {
+            rest_rotation: Vector3::new(0.01, -0.2, 0.03),
+            rest_gap_m: Vector3::new(1e-5, 0.0, 0.0),
+            rotational_stiffness: Vector3::new(2e-6, 1e-6, 5e-5),
+            gap_stiffness: Vector3::new(3.0, 1.0, 1.0),
+        };
+        let base = [
+            0.0, 0.0, 0.0, 0.1, -0.2, 0.05, 0.0035, 0.0002, -0.0003, 0.15, -0.5, 0.02,
+        ];
+        let (p, c) = frames(&base);
+        let eval = evaluate_joint(&spring, &p, &c, true);
+        let (theta, _) = joint_strain(&p, &c);
+        let ft = p.frame.inverse().to_rotation_matrix().into_inner();
+        let jacobian = |tt: Matrix3<f64>, tr: Matrix3<f64>| {
+            let mut j = nalgebra::Matrix3x6::zeros();
+            j.fixed_view_mut::<3, 3>(0, 0).copy_from(&tt);
+            j.fixed_view_mut::<3, 3>(0, 3).copy_from(&tr);
+            j
+        };
+        let a = left_jacobian_inverse(&theta) * ft;
+        let j_theta_c = jacobian(Matrix3::zeros(), a);
+        let j_theta_p = -j_theta_c;
+        let j_gap_c = jacobian(ft, -ft * skew(&c.arm_m));
+        let j_gap_p = jacobian(-ft, ft * skew(&(p.arm_m + c.point_m - p.point_m)));
+        let k_theta = Matrix3::from_diagonal(&spring.rotational_stiffness);
+        let k_gap = Matrix3::from_diagonal(&spring.gap_stiffness);
+        let product = |ta: &nalgebra::Matrix3x6<f64>,
+                       tb: &nalgebra::Matrix3x6<f64>,
+                       da: &nalgebra::Matrix3x6<f64>,
+                       db: &nalgebra::Matrix3x6<f64>| {
+            ta.transpose() * k_theta * tb + da.transpose() * k_gap * db
+        };
+        let f_world = p.frame * (k_gap * (joint_strain(&p, &c).1 - spring.rest_gap_m));
+        let mut h_cc = product(&j_theta_c, &j_theta_c, &j_gap_c, &j_gap_c);
+        let mut h_pp = product(&j_theta_p, &j_theta_p, &j_gap_p, &j_gap_p);
+        let h_cp = product(&j_theta_c, &j_theta_p, &j_gap_c, &j_gap_p);
+        let mut rr = h_cc.fixed_view_mut::<3, 3>(3, 3);
+        rr += rotated_vector_hessian(&f_world, &c.arm_m);
+        let mut rr = h_pp.fixed_view_mut::<3, 3>(3, 3);
+        rr -= rotated_vector_hessian(&f_world, &p.arm_m);
+        for (name, block, dense) in [
+            ("cc", eval.h_cc, h_cc),
+            ("pp", eval.h_pp, h_pp),
+            ("cp", eval.h_cp, h_cp),
+        ] {
+            // Same sums in another order: rounding of the largest entry only.
+            let scale = dense.amax();
+            assert!(
+                (block - dense).amax() < 1e-12 * scale,
+                "{name}: {block} vs {dense}"
+            );
+        }
     }
 }
