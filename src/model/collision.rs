@@ -7,7 +7,7 @@
 //! asleep at mm/s. Tolerances follow `length_unit` (DESIGN.md §4.7): at the default of 1
 //! rapier would predict contacts 20 mm ahead, forty sheet thicknesses.
 
-use super::body::Body;
+use super::body::{Attachment, Body};
 use super::contact::{ContactLaw, ContactPoint, Partner};
 use super::integrator::Configuration;
 use super::squeeze_film::face_damping_n_s_per_m;
@@ -19,7 +19,6 @@ use rapier3d_f64::prelude::{
     IslandManager, NarrowPhase, PairContacts, PairFilterContext, PhysicsHooks, Pose, RigidBodySet,
     SharedShape, SolverFlags,
 };
-use std::collections::BTreeSet;
 
 /// A static obstacle.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -71,23 +70,37 @@ pub const GEL_ON_GEL_FRICTION: f64 = 1.0;
 /// construction at their shared joint (and the next one for sharply curved limbs).
 const NEIGHBOUR_EXCLUSION_JOINTS: usize = 2;
 
+/// Pieces closer than this many sheet thicknesses along the body never collide either:
+/// the two faces of a sheet can only meet across a fold whose inner face has closed, and
+/// the mid-surface of such a fold (radius h/2) is π h/2 long. Closer pieces that touch
+/// are the rigid boxes' corners on the concave side of a bend, an artefact of pieces
+/// shorter than the sheet is thick: counted as contacts they made every step of a finely
+/// resolved, bent strip a piece–piece contact solve.
+const FOLD_ARC_THICKNESSES: f64 = 0.5 * std::f64::consts::PI;
+
 const PIECES: Group = Group::GROUP_1;
 const OBSTACLES: Group = Group::GROUP_2;
 /// user_data tag of obstacle colliders (pieces carry their index).
 const OBSTACLE_TAG: u128 = 1 << 64;
 
-/// Rejects contacts between jointed neighbours.
+/// Rejects contacts between neighbours along the body.
 #[derive(Debug, Clone)]
 struct NeighbourFilter {
-    excluded: BTreeSet<(u128, u128)>,
+    /// Pieces each piece never collides with, sorted.
+    excluded: Vec<Vec<usize>>,
 }
 
 impl PhysicsHooks for NeighbourFilter {
     fn filter_contact_pair(&self, context: &PairFilterContext) -> Option<SolverFlags> {
         let a = context.colliders[context.collider1].user_data;
         let b = context.colliders[context.collider2].user_data;
-        let key = (a.min(b), a.max(b));
-        (!self.excluded.contains(&key)).then(SolverFlags::default)
+        // Obstacles carry the tag bit and are never excluded.
+        let excluded = a < OBSTACLE_TAG
+            && b < OBSTACLE_TAG
+            && self.excluded[a as usize]
+                .binary_search(&(b as usize))
+                .is_ok();
+        (!excluded).then(SolverFlags::default)
     }
 }
 
@@ -198,7 +211,7 @@ impl CollisionWorld {
             );
         }
         let filter = NeighbourFilter {
-            excluded: neighbour_pairs(&body.parents(), NEIGHBOUR_EXCLUSION_JOINTS),
+            excluded: excluded_neighbours(body, lengths_m),
         };
         let params = IntegrationParameters {
             length_unit: settings.length_unit_m,
@@ -337,44 +350,121 @@ impl CollisionWorld {
     }
 }
 
-/// Every pair of pieces at most `joints` joints apart along the tree given by its parent
-/// list, as (smaller, larger) collider tags.
-fn neighbour_pairs(parents: &[Option<usize>], joints: usize) -> BTreeSet<(u128, u128)> {
-    let mut adjacent = vec![Vec::new(); parents.len()];
-    for (child, parent) in parents.iter().enumerate() {
-        if let Some(p) = parent {
-            adjacent[child].push(*p);
-            adjacent[*p].push(child);
-        }
+/// For every piece, the pieces it never collides with (sorted): those at most
+/// [`NEIGHBOUR_EXCLUSION_JOINTS`] joints away, and those whose material distance along
+/// the body (through the pieces between them, at `lengths_m`) is shorter than
+/// [`FOLD_ARC_THICKNESSES`] times the thinner sheet. A search from each piece stops at
+/// that distance, so the lists stay short at any resolution.
+fn excluded_neighbours(body: &Body, lengths_m: &[f64]) -> Vec<Vec<usize>> {
+    let n = body.segments.len();
+    // Each piece's neighbours with the point where they attach to it, in its frame.
+    let mut adjacent: Vec<Vec<(usize, Vector3<f64>)>> = vec![Vec::new(); n];
+    for joint in &body.joints {
+        let Some(parent) = joint.parent_body() else {
+            continue;
+        };
+        let on_parent = match joint.parent {
+            Attachment::Rigid { offset_m, .. } => offset_m,
+            _ => Vector3::x() * (0.5 * lengths_m[parent]),
+        };
+        adjacent[parent].push((joint.child, on_parent));
+        adjacent[joint.child].push((parent, Vector3::x() * (-0.5 * lengths_m[joint.child])));
     }
-    let mut pairs = BTreeSet::new();
-    for start in 0..parents.len() {
-        let mut frontier = vec![start];
-        let mut seen = BTreeSet::from([start]);
-        for _ in 0..joints {
-            frontier = frontier
+    let mut excluded = vec![Vec::new(); n];
+    for start in 0..n {
+        let fold_m = FOLD_ARC_THICKNESSES * body.segments[start].thickness_m;
+        // (piece, the neighbour it was reached from, joints, distance from start's end).
+        let mut frontier = vec![(start, usize::MAX, 0usize, 0.0_f64)];
+        while let Some((piece, from, joints, distance_m)) = frontier.pop() {
+            let entry = adjacent[piece]
                 .iter()
-                .flat_map(|i| adjacent[*i].iter().copied())
-                .filter(|j| seen.insert(*j))
-                .collect();
-            for j in &frontier {
-                pairs.insert((start.min(*j) as u128, start.max(*j) as u128));
+                .find(|(q, _)| *q == from)
+                .map(|(_, p)| *p);
+            for &(next, exit) in &adjacent[piece] {
+                if next == from {
+                    continue;
+                }
+                // Crossing `piece` from where `from` attaches to where `next` does.
+                let through_m = entry.map_or(0.0, |e| (exit - e).norm());
+                let reach_m = distance_m + through_m;
+                let fold = FOLD_ARC_THICKNESSES * body.segments[next].thickness_m;
+                if joints < NEIGHBOUR_EXCLUSION_JOINTS || reach_m < fold.min(fold_m) {
+                    excluded[start].push(next);
+                    frontier.push((next, piece, joints + 1, reach_m));
+                }
             }
         }
+        excluded[start].sort_unstable();
     }
-    pairs
+    excluded
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
+    use crate::model::material::Material;
+
+    fn strip(segments: usize, length_m: f64) -> Body {
+        let sheet = crate::model::body::Sheet {
+            thickness_m: 0.5e-3,
+            wire_angle_rad: 0.0,
+        };
+        Body::strip(&Material::sp1(), sheet, length_m, 5e-3, segments, false)
+    }
+
+    fn lengths(body: &Body) -> Vec<f64> {
+        body.segments.iter().map(|s| s.length_m).collect()
+    }
+
     #[test]
-    fn neighbour_pairs_within_two_joints() {
-        // Hub 0 with limbs 1–2 and 3–4.
-        let parents = [None, Some(0), Some(1), Some(0), Some(3)];
-        let pairs = neighbour_pairs(&parents, 2);
-        let expected = [(0, 1), (0, 2), (0, 3), (0, 4), (1, 2), (1, 3), (3, 4)];
-        assert_eq!(pairs, expected.into_iter().collect());
+    fn coarse_pieces_exclude_two_joints() {
+        // 1 mm pieces of a 0.5 mm sheet: the fold (0.785 mm) is shorter than a piece, so
+        // the two-joint rule decides: piece 5 never meets 3, 4, 6, 7.
+        let body = strip(30, 0.03);
+        let excluded = excluded_neighbours(&body, &lengths(&body));
+        assert_eq!(excluded[5], vec![3, 4, 6, 7]);
+        assert_eq!(excluded[0], vec![1, 2]);
+    }
+
+    #[test]
+    fn fine_pieces_exclude_a_fold_length() {
+        // 0.25 mm pieces: pieces whose facing ends are closer than π h/2 = 0.785 mm
+        // along the strip (at most 3 pieces between them) never collide.
+        let body = strip(120, 0.03);
+        let excluded = excluded_neighbours(&body, &lengths(&body));
+        assert_eq!(excluded[60], vec![56, 57, 58, 59, 61, 62, 63, 64]);
+        assert_eq!(excluded[119], vec![115, 116, 117, 118]);
+    }
+
+    #[test]
+    fn walker_hub_and_limbs() {
+        let geometry = crate::model::body::WalkerGeometry {
+            hub_length_m: 2.5e-3,
+            hub_width_m: 2.5e-3,
+            leg_length_m: 2.5e-3,
+            arm_length_m: 3e-3,
+            limb_width_m: 1.5e-3,
+            segments_per_limb: 2,
+        };
+        let sheet = crate::model::body::Sheet {
+            thickness_m: 0.5e-3,
+            wire_angle_rad: 0.0,
+        };
+        let body = Body::walker(&Material::sp1(), sheet, &geometry);
+        let excluded = excluded_neighbours(&body, &lengths(&body));
+        // Two pieces per limb: everything is within two joints of the hub, and jointed
+        // pieces exclude each other both ways.
+        let parents = body.parents();
+        for (piece, parent) in parents.iter().enumerate() {
+            if let Some(p) = parent {
+                assert!(excluded[piece].contains(p) && excluded[*p].contains(&piece));
+            }
+        }
+        for list in &excluded {
+            assert!(list.windows(2).all(|w| w[0] < w[1]));
+        }
+        let hub = parents.iter().position(Option::is_none).unwrap();
+        assert_eq!(excluded[hub].len(), body.segments.len() - 1);
     }
 }
