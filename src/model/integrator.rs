@@ -242,6 +242,10 @@ pub struct Stepper {
     /// The piece–piece contacts of the last assembly (the off-tree part of the matrix).
     pairs: Vec<PairCoupling>,
     grad: Vec<Vector6<f64>>,
+    /// Velocities (linear, angular) that the last inertial step started from: with the
+    /// current ones they extrapolate the Newton start (a warm start only; Φ and its
+    /// minimiser do not depend on it).
+    previous_velocity: Option<(Vec<Vector3<f64>>, Vec<Vector3<f64>>)>,
 }
 
 impl Stepper {
@@ -252,6 +256,7 @@ impl Stepper {
             tree: BlockTree::new(body.parents()),
             pairs: Vec::new(),
             grad: vec![Vector6::zeros(); n],
+            previous_velocity: None,
         }
     }
 
@@ -270,7 +275,7 @@ impl Stepper {
         settings: &NewtonSettings,
     ) -> StepStats {
         let frame = self.step_frame(body, mech, damping_time_s, state, loads, dt_s, dynamics);
-        let mut config = frame.predicted.clone();
+        let mut config = self.newton_start(&frame, state, dt_s, dynamics);
         let mut stats = StepStats {
             iterations: 0,
             converged: false,
@@ -355,6 +360,37 @@ impl Stepper {
         }
         state.config = config;
         stats
+    }
+
+    /// Where Newton starts: for an inertial step, the pose reached with the velocity
+    /// extrapolated linearly from the last two steps' starts, vₙ + (vₙ − vₙ₋₁) (the
+    /// inertial prediction q̂ = qₙ ⊕ dt·vₙ is off by dt²·aₙ, this by O(dt³)); the
+    /// prediction itself on the first step and for quasi-static solves.
+    fn newton_start(
+        &mut self,
+        frame: &StepFrame,
+        state: &BodyState,
+        dt_s: f64,
+        dynamics: Dynamics,
+    ) -> Configuration {
+        if dynamics != Dynamics::Inertial {
+            self.previous_velocity = None;
+            return frame.predicted.clone();
+        }
+        let (v, w) = (&state.velocity_m_per_s, &state.angular_velocity_rad_per_s);
+        let start = match &self.previous_velocity {
+            Some((v0, w0)) if v0.len() == v.len() => Configuration {
+                position_m: (0..v.len())
+                    .map(|i| frame.start.position_m[i] + dt_s * (2.0 * v[i] - v0[i]))
+                    .collect(),
+                orientation: (0..v.len())
+                    .map(|i| exp(&(dt_s * (2.0 * w[i] - w0[i]))) * frame.start.orientation[i])
+                    .collect(),
+            },
+            _ => frame.predicted.clone(),
+        };
+        self.previous_velocity = Some((v.clone(), w.clone()));
+        start
     }
 
     #[allow(clippy::too_many_arguments)]
