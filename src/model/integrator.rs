@@ -275,7 +275,8 @@ impl Stepper {
         settings: &NewtonSettings,
     ) -> StepStats {
         let frame = self.step_frame(body, mech, damping_time_s, state, loads, dt_s, dynamics);
-        let mut config = self.newton_start(&frame, state, dt_s, dynamics);
+        let touching = loads.contact.is_some_and(|c| !c.points.is_empty());
+        let mut config = self.newton_start(&frame, state, dt_s, dynamics, touching);
         let mut stats = StepStats {
             iterations: 0,
             converged: false,
@@ -365,15 +366,20 @@ impl Stepper {
     /// Where Newton starts: for an inertial step, the pose reached with the velocity
     /// extrapolated linearly from the last two steps' starts, vₙ + (vₙ − vₙ₋₁) (the
     /// inertial prediction q̂ = qₙ ⊕ dt·vₙ is off by dt²·aₙ, this by O(dt³)); the
-    /// prediction itself on the first step and for quasi-static solves.
+    /// prediction itself on the first step, for quasi-static solves and while touching:
+    /// stick–slip makes the acceleration jump between steps (the walker gains only 0.3
+    /// iterations per step from it), and the walker's rocking gait amplifies where
+    /// Newton stops within its tolerance into its mean speed, so a contact scene keeps
+    /// the plain prediction and its trajectories.
     fn newton_start(
         &mut self,
         frame: &StepFrame,
         state: &BodyState,
         dt_s: f64,
         dynamics: Dynamics,
+        contact: bool,
     ) -> Configuration {
-        if dynamics != Dynamics::Inertial {
+        if dynamics != Dynamics::Inertial || contact {
             self.previous_velocity = None;
             return frame.predicted.clone();
         }
