@@ -371,7 +371,7 @@ fn excluded_neighbours(body: &Body, lengths_m: &[f64]) -> Vec<Vec<usize>> {
         adjacent[joint.child].push((parent, Vector3::x() * (-0.5 * lengths_m[joint.child])));
     }
     let mut excluded = vec![Vec::new(); n];
-    for start in 0..n {
+    for (start, list) in excluded.iter_mut().enumerate() {
         let fold_m = FOLD_ARC_THICKNESSES * body.segments[start].thickness_m;
         // (piece, the neighbour it was reached from, joints, distance from start's end).
         let mut frontier = vec![(start, usize::MAX, 0usize, 0.0_f64)];
@@ -389,12 +389,12 @@ fn excluded_neighbours(body: &Body, lengths_m: &[f64]) -> Vec<Vec<usize>> {
                 let reach_m = distance_m + through_m;
                 let fold = FOLD_ARC_THICKNESSES * body.segments[next].thickness_m;
                 if joints < NEIGHBOUR_EXCLUSION_JOINTS || reach_m < fold.min(fold_m) {
-                    excluded[start].push(next);
+                    list.push(next);
                     frontier.push((next, piece, joints + 1, reach_m));
                 }
             }
         }
-        excluded[start].sort_unstable();
+        list.sort_unstable();
     }
     excluded
 }

@@ -231,6 +231,9 @@ struct PairCoupling {
     h_ab: Matrix6<f64>,
 }
 
+/// Linear (m/s) and angular (rad/s) velocity of every piece.
+type Velocities = (Vec<Vector3<f64>>, Vec<Vector3<f64>>);
+
 /// Reusable Newton workspace for one body.
 #[derive(Debug, Clone)]
 pub struct Stepper {
@@ -245,7 +248,7 @@ pub struct Stepper {
     /// Velocities (linear, angular) that the last inertial step started from: with the
     /// current ones they extrapolate the Newton start (a warm start only; Φ and its
     /// minimiser do not depend on it).
-    previous_velocity: Option<(Vec<Vector3<f64>>, Vec<Vector3<f64>>)>,
+    previous_velocity: Option<Velocities>,
 }
 
 impl Stepper {
