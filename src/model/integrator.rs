@@ -249,6 +249,8 @@ pub struct Stepper {
     /// current ones they extrapolate the Newton start (a warm start only; Φ and its
     /// minimiser do not depend on it).
     previous_velocity: Option<Velocities>,
+    /// Steps still to take on the plain prediction after [`Stepper::forget_history`].
+    plain_steps: u8,
 }
 
 impl Stepper {
@@ -260,6 +262,7 @@ impl Stepper {
             pairs: Vec::new(),
             grad: vec![Vector6::zeros(); n],
             previous_velocity: None,
+            plain_steps: 0,
         }
     }
 
@@ -366,6 +369,17 @@ impl Stepper {
         stats
     }
 
+    /// Start the velocity history anew (the loads changed, e.g. a command): the next two
+    /// steps start Newton from the plain prediction, so the extrapolation only ever uses
+    /// velocities of steps taken under the new loads. A body at rest carries rounding-level
+    /// velocities that differ with how long it rested; without this they would enter the
+    /// first extrapolation after the change, and the same command would act differently
+    /// (in the last bits) depending on when it arrived.
+    pub fn forget_history(&mut self) {
+        self.previous_velocity = None;
+        self.plain_steps = 2;
+    }
+
     /// Where Newton starts: for an inertial step, the pose reached with the velocity
     /// extrapolated linearly from the last two steps' starts, vₙ + (vₙ − vₙ₋₁) (the
     /// inertial prediction q̂ = qₙ ⊕ dt·vₙ is off by dt²·aₙ, this by O(dt³)); the
@@ -384,6 +398,17 @@ impl Stepper {
     ) -> Configuration {
         if dynamics != Dynamics::Inertial || contact {
             self.previous_velocity = None;
+            return frame.predicted.clone();
+        }
+        if self.plain_steps > 0 {
+            self.plain_steps -= 1;
+            // The step right after the change starts from velocities of before it.
+            self.previous_velocity = (self.plain_steps == 0).then(|| {
+                (
+                    state.velocity_m_per_s.clone(),
+                    state.angular_velocity_rad_per_s.clone(),
+                )
+            });
             return frame.predicted.clone();
         }
         let (v, w) = (&state.velocity_m_per_s, &state.angular_velocity_rad_per_s);

@@ -402,6 +402,7 @@ impl Simulation {
                     ));
                 };
                 chem.wake(self.time_s);
+                self.stepper.forget_history();
                 let source = build::light_source(&light);
                 match self.lights.iter_mut().find(|l| l.name == source.name) {
                     Some(existing) => *existing = source,
@@ -416,6 +417,7 @@ impl Simulation {
                 }
                 self.field = build::field_program(&spec);
                 self.field_origin_s = self.time_s;
+                self.stepper.forget_history();
             }
         }
         Ok(())
