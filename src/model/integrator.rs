@@ -231,6 +231,10 @@ struct PairCoupling {
     h_ab: Matrix6<f64>,
 }
 
+/// Largest move of the Newton warm start away from the inertial prediction, in rad and
+/// in piece lengths.
+const WARM_START_LIMIT: f64 = 1e-2;
+
 /// Linear (m/s) and angular (rad/s) velocity of every piece.
 type Velocities = (Vec<Vector3<f64>>, Vec<Vector3<f64>>);
 
@@ -282,7 +286,7 @@ impl Stepper {
     ) -> StepStats {
         let frame = self.step_frame(body, mech, damping_time_s, state, loads, dt_s, dynamics);
         let touching = loads.contact.is_some_and(|c| !c.points.is_empty());
-        let mut config = self.newton_start(&frame, state, dt_s, dynamics, touching);
+        let mut config = self.newton_start(&frame, state, &mech.length_m, dt_s, dynamics, touching);
         let mut stats = StepStats {
             iterations: 0,
             converged: false,
@@ -392,6 +396,7 @@ impl Stepper {
         &mut self,
         frame: &StepFrame,
         state: &BodyState,
+        length_m: &[f64],
         dt_s: f64,
         dynamics: Dynamics,
         contact: bool,
@@ -412,15 +417,28 @@ impl Stepper {
             return frame.predicted.clone();
         }
         let (v, w) = (&state.velocity_m_per_s, &state.angular_velocity_rad_per_s);
+        // The extrapolation moves every piece by dt·(vₙ − vₙ₋₁) from the prediction; on a
+        // non-convex step (a large dt, a body far from equilibrium) a large move could
+        // lead Newton to another stationary point of Φ, so it is used only while that
+        // move is small (the inertial prediction is then already close).
+        let small = |(v0, w0): &Velocities| {
+            (0..v.len()).all(|i| {
+                dt_s * (v[i] - v0[i]).norm() <= WARM_START_LIMIT * length_m[i]
+                    && dt_s * (w[i] - w0[i]).norm() <= WARM_START_LIMIT
+            })
+        };
         let start = match &self.previous_velocity {
-            Some((v0, w0)) if v0.len() == v.len() => Configuration {
-                position_m: (0..v.len())
-                    .map(|i| frame.start.position_m[i] + dt_s * (2.0 * v[i] - v0[i]))
-                    .collect(),
-                orientation: (0..v.len())
-                    .map(|i| exp(&(dt_s * (2.0 * w[i] - w0[i]))) * frame.start.orientation[i])
-                    .collect(),
-            },
+            Some(previous) if previous.0.len() == v.len() && small(previous) => {
+                let (v0, w0) = previous;
+                Configuration {
+                    position_m: (0..v.len())
+                        .map(|i| frame.start.position_m[i] + dt_s * (2.0 * v[i] - v0[i]))
+                        .collect(),
+                    orientation: (0..v.len())
+                        .map(|i| exp(&(dt_s * (2.0 * w[i] - w0[i]))) * frame.start.orientation[i])
+                        .collect(),
+                }
+            }
             _ => frame.predicted.clone(),
         };
         self.previous_velocity = Some((v.clone(), w.clone()));
