@@ -231,6 +231,13 @@ struct PairCoupling {
     h_ab: Matrix6<f64>,
 }
 
+/// Largest move of the Newton warm start away from the inertial prediction, in rad and
+/// in piece lengths.
+const WARM_START_LIMIT: f64 = 1e-2;
+
+/// Linear (m/s) and angular (rad/s) velocity of every piece.
+type Velocities = (Vec<Vector3<f64>>, Vec<Vector3<f64>>);
+
 /// Reusable Newton workspace for one body.
 #[derive(Debug, Clone)]
 pub struct Stepper {
@@ -242,6 +249,12 @@ pub struct Stepper {
     /// The piece–piece contacts of the last assembly (the off-tree part of the matrix).
     pairs: Vec<PairCoupling>,
     grad: Vec<Vector6<f64>>,
+    /// Velocities (linear, angular) that the last inertial step started from: with the
+    /// current ones they extrapolate the Newton start (a warm start only; Φ and its
+    /// minimiser do not depend on it).
+    previous_velocity: Option<Velocities>,
+    /// Steps still to take on the plain prediction after [`Stepper::forget_history`].
+    plain_steps: u8,
 }
 
 impl Stepper {
@@ -252,6 +265,8 @@ impl Stepper {
             tree: BlockTree::new(body.parents()),
             pairs: Vec::new(),
             grad: vec![Vector6::zeros(); n],
+            previous_velocity: None,
+            plain_steps: 0,
         }
     }
 
@@ -270,7 +285,8 @@ impl Stepper {
         settings: &NewtonSettings,
     ) -> StepStats {
         let frame = self.step_frame(body, mech, damping_time_s, state, loads, dt_s, dynamics);
-        let mut config = frame.predicted.clone();
+        let touching = loads.contact.is_some_and(|c| !c.points.is_empty());
+        let mut config = self.newton_start(&frame, state, &mech.length_m, dt_s, dynamics, touching);
         let mut stats = StepStats {
             iterations: 0,
             converged: false,
@@ -355,6 +371,78 @@ impl Stepper {
         }
         state.config = config;
         stats
+    }
+
+    /// Start the velocity history anew (the loads changed, e.g. a command): the next two
+    /// steps start Newton from the plain prediction, so the extrapolation only ever uses
+    /// velocities of steps taken under the new loads. A body at rest carries rounding-level
+    /// velocities that differ with how long it rested; without this they would enter the
+    /// first extrapolation after the change, and the same command would act differently
+    /// (in the last bits) depending on when it arrived.
+    pub fn forget_history(&mut self) {
+        self.previous_velocity = None;
+        self.plain_steps = 2;
+    }
+
+    /// Where Newton starts: for an inertial step, the pose reached with the velocity
+    /// extrapolated linearly from the last two steps' starts, vₙ + (vₙ − vₙ₋₁) (the
+    /// inertial prediction q̂ = qₙ ⊕ dt·vₙ is off by dt²·aₙ, this by O(dt³)); the
+    /// prediction itself on the first step, for quasi-static solves and while touching:
+    /// stick–slip makes the acceleration jump between steps (the walker gains only 0.3
+    /// iterations per step from it), and the walker's rocking gait amplifies where
+    /// Newton stops within its tolerance into its mean speed, so a contact scene keeps
+    /// the plain prediction and its trajectories.
+    fn newton_start(
+        &mut self,
+        frame: &StepFrame,
+        state: &BodyState,
+        length_m: &[f64],
+        dt_s: f64,
+        dynamics: Dynamics,
+        contact: bool,
+    ) -> Configuration {
+        if dynamics != Dynamics::Inertial || contact {
+            self.previous_velocity = None;
+            return frame.predicted.clone();
+        }
+        if self.plain_steps > 0 {
+            self.plain_steps -= 1;
+            // The step right after the change starts from velocities of before it.
+            self.previous_velocity = (self.plain_steps == 0).then(|| {
+                (
+                    state.velocity_m_per_s.clone(),
+                    state.angular_velocity_rad_per_s.clone(),
+                )
+            });
+            return frame.predicted.clone();
+        }
+        let (v, w) = (&state.velocity_m_per_s, &state.angular_velocity_rad_per_s);
+        // The extrapolation moves every piece by dt·(vₙ − vₙ₋₁) from the prediction; on a
+        // non-convex step (a large dt, a body far from equilibrium) a large move could
+        // lead Newton to another stationary point of Φ, so it is used only while that
+        // move is small (the inertial prediction is then already close).
+        let small = |(v0, w0): &Velocities| {
+            (0..v.len()).all(|i| {
+                dt_s * (v[i] - v0[i]).norm() <= WARM_START_LIMIT * length_m[i]
+                    && dt_s * (w[i] - w0[i]).norm() <= WARM_START_LIMIT
+            })
+        };
+        let start = match &self.previous_velocity {
+            Some(previous) if previous.0.len() == v.len() && small(previous) => {
+                let (v0, w0) = previous;
+                Configuration {
+                    position_m: (0..v.len())
+                        .map(|i| frame.start.position_m[i] + dt_s * (2.0 * v[i] - v0[i]))
+                        .collect(),
+                    orientation: (0..v.len())
+                        .map(|i| exp(&(dt_s * (2.0 * w[i] - w0[i]))) * frame.start.orientation[i])
+                        .collect(),
+                }
+            }
+            _ => frame.predicted.clone(),
+        };
+        self.previous_velocity = Some((v.clone(), w.clone()));
+        start
     }
 
     #[allow(clippy::too_many_arguments)]

@@ -130,7 +130,7 @@ impl Simulation {
         let flat_rest = vec![RestShapeState::flat(); n];
         let floor = scene.environment.floor.as_ref();
         let mut chemistry = submodels.photochemistry.active.then(|| {
-            let grid = LayerGrid::graded(
+            let grid = LayerGrid::graded_both_faces(
                 scene.robot.thickness_m(),
                 scene.solver.chemistry_layers as usize,
                 scene.solver.first_layer_m,
@@ -402,6 +402,7 @@ impl Simulation {
                     ));
                 };
                 chem.wake(self.time_s);
+                self.stepper.forget_history();
                 let source = build::light_source(&light);
                 match self.lights.iter_mut().find(|l| l.name == source.name) {
                     Some(existing) => *existing = source,
@@ -416,6 +417,7 @@ impl Simulation {
                 }
                 self.field = build::field_program(&spec);
                 self.field_origin_s = self.time_s;
+                self.stepper.forget_history();
             }
         }
         Ok(())
