@@ -111,8 +111,32 @@ fn swimmer_moves_toward_the_stiffer_lit_wing() {
         d.z,
         d.x / LENGTH_M
     );
-    // Toward the lit wing by ten times the flat bound.
-    assert!(d.x / LENGTH_M > 1e-2, "{:.3e}", d.x / LENGTH_M);
+    // The same scene with the spot on the −x wing must go the other way. The mirror
+    // pair would cancel exactly if the run kept the x → −x symmetry; what it does not
+    // cancel (rounding amplified by the flapping; the evenly lit swimmer drifts sideways
+    // by ~1e-3 L per cycle for the same reason) must stay below half the light's effect,
+    // or the direction would not be the light's doing.
+    let mirrored = PHOTOTAXIS.replace("center_m: [0.0085, 0]", "center_m: [-0.0085, 0]");
+    assert_ne!(mirrored, PHOTOTAXIS);
+    let m = per_cycle(&mirrored);
+    let effect = 0.5 * (d.x - m.x);
+    let mismatch = 0.5 * (d.x + m.x).abs();
+    println!(
+        "phototaxis mirrored: {:+.2e} L along x; effect {:.2e} L, mirror mismatch {:.2e} L",
+        m.x / LENGTH_M,
+        effect / LENGTH_M,
+        mismatch / LENGTH_M
+    );
+    assert!(
+        d.x > 0.0 && m.x < 0.0,
+        "toward the lit wing: {:.3e}, {:.3e}",
+        d.x,
+        m.x
+    );
+    assert!(
+        mismatch < 0.5 * effect,
+        "effect {effect:.3e} m, mismatch {mismatch:.3e} m"
+    );
 }
 
 #[test]
