@@ -231,8 +231,9 @@ mod tests {
         evaluate_joint(spring, &pf, &cf, false).energy_j
     }
 
-    #[test]
-    fn gradient_matches_finite_differences() {
+    /// A joint with lever arms, bend, twist and a gap, and a pose of its two sides
+    /// (parent translation and rotation vector, then the child's).
+    fn bent_twisted_gapped_joint() -> (JointSpring, [f64; 12]) {
         let spring = JointSpring {
             rest_rotation: Vector3::new(0.01, -0.2, 0.03),
             rest_gap_m: Vector3::new(1e-5, 0.0, 0.0),
@@ -242,6 +243,12 @@ mod tests {
         let base = [
             0.0, 0.0, 0.0, 0.1, -0.2, 0.05, 0.0035, 0.0002, -0.0003, 0.15, -0.5, 0.02,
         ];
+        (spring, base)
+    }
+
+    #[test]
+    fn gradient_matches_finite_differences() {
+        let (spring, base) = bent_twisted_gapped_joint();
         let (p, c) = frames(&base);
         let eval = evaluate_joint(&spring, &p, &c, true);
         let h = 1e-7;
@@ -292,15 +299,7 @@ mod tests {
     fn hessian_blocks_are_the_gauss_newton_products() {
         // Jᵀ K J from the dense Jacobians of θ and d (see evaluate_joint), at a pose with
         // lever arms, bend, twist and a gap.
-        let spring = JointSpring {
-            rest_rotation: Vector3::new(0.01, -0.2, 0.03),
-            rest_gap_m: Vector3::new(1e-5, 0.0, 0.0),
-            rotational_stiffness: Vector3::new(2e-6, 1e-6, 5e-5),
-            gap_stiffness: Vector3::new(3.0, 1.0, 1.0),
-        };
-        let base = [
-            0.0, 0.0, 0.0, 0.1, -0.2, 0.05, 0.0035, 0.0002, -0.0003, 0.15, -0.5, 0.02,
-        ];
+        let (spring, base) = bent_twisted_gapped_joint();
         let (p, c) = frames(&base);
         let eval = evaluate_joint(&spring, &p, &c, true);
         let (theta, _) = joint_strain(&p, &c);
