@@ -140,6 +140,15 @@ fn gaits_over_field_grid(magnetization_a_per_m: Option<f64>) -> Vec<Gait> {
 /// Pre-exposure intensities of the lit walker, mW/cm² (the steps of fig. 4.4E–F).
 const INTENSITIES_MW_PER_CM2: [f64; 4] = [48.0, 96.0, 144.0, 192.0];
 
+/// Incline scenes and their pre-exposure intensity, mW/cm²: the shipped 96, and 300,
+/// which bends the legs more (rest curvature ≈ 470 instead of ≈ 208 1/m).
+const INCLINE_RUNS: [(&str, f64); 4] = [
+    ("walker_incline_up", 96.0),
+    ("walker_incline_down", 96.0),
+    ("walker_incline_up", 300.0),
+    ("walker_incline_down", 300.0),
+];
+
 /// Walker magnetizations of the second table, A/m: the preset's and two above it.
 const MAGNETIZATIONS_A_PER_M: [f64; 3] = [30.0, 40.0, 50.0];
 
@@ -190,17 +199,29 @@ fn main() {
             .collect();
         jobs.into_iter().map(|j| j.join().unwrap()).collect()
     });
-    let (dark, up, down, turns, swim) = thread::scope(|s| {
+    let (dark, inclines, turns, swim) = thread::scope(|s| {
         let dark = s.spawn(|| walker_velocity(&scene("walker_floor_dark", &[])));
-        let up = s.spawn(|| walker_velocity(&scene("walker_incline_up", &[])));
-        let down = s.spawn(|| walker_velocity(&scene("walker_incline_down", &[])));
+        let inclines: Vec<_> = INCLINE_RUNS
+            .iter()
+            .map(|(name, i)| {
+                s.spawn(move || {
+                    let edit = (
+                        "intensity_mw_per_cm2: 96",
+                        format!("intensity_mw_per_cm2: {i}"),
+                    );
+                    walker_velocity(&scene(name, &[edit]))
+                })
+            })
+            .collect();
         let turns = s.spawn(steering_turns);
         let swim = s
             .spawn(|| ["swimmer_flat", "swimmer_lit", "swimmer_phototaxis"].map(swimmer_per_cycle));
         (
             dark.join().unwrap(),
-            up.join().unwrap(),
-            down.join().unwrap(),
+            inclines
+                .into_iter()
+                .map(|j| j.join().unwrap())
+                .collect::<Vec<_>>(),
             turns.join().unwrap(),
             swim.join().unwrap(),
         )
@@ -227,14 +248,16 @@ fn main() {
         "| flat walker, dark, 14.5 mT, 0.7 Hz (`walker_floor_dark`) | {} mm/s | no response when flat (§4.3.3) |",
         mm_s(dark[0])
     );
-    println!(
-        "| lit walker up a 9° incline (`walker_incline_up`) | {} mm/s along the slope | climbs, at a different speed than descending (fig. 4.6B) |",
-        mm_s(along_slope(&up))
-    );
-    println!(
-        "| lit walker down a 9° incline (`walker_incline_down`) | {} mm/s along the slope | descends (fig. 4.6B) |",
-        mm_s(along_slope(&down))
-    );
+    for ((name, i), v) in INCLINE_RUNS.iter().zip(&inclines) {
+        let (way, thesis) = match *name {
+            "walker_incline_up" => ("up", "climbs, at a different speed than descending"),
+            _ => ("down", "descends"),
+        };
+        println!(
+            "| lit walker {way} a 9° incline, pre-exposed at {i} mW/cm² (`{name}`) | {} mm/s along the slope | {thesis} (fig. 4.6B) |",
+            mm_s(along_slope(v))
+        );
+    }
     println!(
         "| steering, three commanded 30° increments (`walker_steering`) | {} deg | 30°, 30°, 30° (fig. 4.3A) |",
         turns
