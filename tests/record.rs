@@ -418,8 +418,9 @@ fn a_killed_recording_reads_up_to_its_last_flush() {
 
 /// Exit code 2 and the path with the OS's reason, before the simulation starts (its
 /// sub-model lines never print): a missing folder, a parent that is a regular file (tests
-/// run as root, so permission bits would not stop them), and a full device (/dev/full:
-/// ENOSPC at the first flush, which the setup forces).
+/// run as root, so permission bits would not stop them), a full device (/dev/full:
+/// ENOSPC at the first flush, which the setup forces), and an existing recording (refused
+/// and left as it was).
 #[test]
 fn an_unwritable_recording_path_fails_before_the_run() {
     let dir = scratch("unwritable");
