@@ -6,7 +6,7 @@ use gelsim::model::body::{Body, Sheet};
 use gelsim::model::eigenstrain::RestShapeState;
 use gelsim::model::fluid::{Drag, FluidLoads, Medium, PieceFluid};
 use gelsim::model::integrator::{
-    BodyState, Configuration, Dynamics, Loads, Mechanics, NewtonSettings, Stepper,
+    BodyState, Configuration, Dynamics, Loads, Mechanics, NewtonSettings, Scheme, Stepper,
 };
 use gelsim::model::material::Material;
 use nalgebra::Vector3;
@@ -99,7 +99,7 @@ fn rigid_magnet_slip_rate(omega_over_critical: f64) -> (f64, f64, f64) {
         }],
         bubble: None,
     };
-    let mut stepper = Stepper::new(&body);
+    let mut stepper = Stepper::new(&body, Scheme::BackwardEuler);
     let dt = 2e-3 / omega_c;
     let steps = (40.0 * TAU / omega_c / dt) as usize;
     let mut angle = 0.0;

@@ -4,7 +4,7 @@
 use gelsim::model::body::{Attachment, Body, Sheet};
 use gelsim::model::eigenstrain::RestShapeState;
 use gelsim::model::integrator::{
-    BodyState, Configuration, Dynamics, Loads, Mechanics, NewtonSettings, Stepper,
+    BodyState, Configuration, Dynamics, Loads, Mechanics, NewtonSettings, Scheme, Stepper,
 };
 use gelsim::model::material::Material;
 use gelsim::scene::Scene;
@@ -118,7 +118,7 @@ fn uniform_rest_curvature_is_a_circular_arc_of_radius_one_over_kappa0() {
         position_m: placement.position_m,
         orientation: placement.orientation,
     });
-    let mut stepper = Stepper::new(&body);
+    let mut stepper = Stepper::new(&body, Scheme::BackwardEuler);
     let loads = Loads {
         field_t: Vector3::zeros(),
         gravity_m_per_s2: Vector3::zeros(),

@@ -1,4 +1,5 @@
-//! Implicit (backward-Euler) time step of the rod network, solved by Newton's method.
+//! Implicit (backward-Euler or BDF2) time step of the rod network, solved by Newton's
+//! method.
 //!
 //! One step minimises the incremental potential
 //! Φ(q) = ½|q ⊖ q̂|²_M / dt² + dt·D((q ⊖ qₙ)/dt) + U_elastic(q) + U_mag(q) + U_grav(q),
@@ -6,6 +7,10 @@
 //! backward Euler, unconditionally stable and dissipative. D is the convex dissipation
 //! potential of the joint (Kelvin–Voigt) dampers and of the fluid drag; M includes the
 //! fluid's added mass, frozen in the world frame at the step start ([`super::fluid`]).
+//! BDF2 is the same minimisation with another start: (3qₙ₊₁ − 4qₙ + qₙ₋₁)/(2dt) = vₙ₊₁
+//! and (3vₙ₊₁ − 4vₙ + vₙ₋₁)/(2dt) = aₙ₊₁ read qₙ₊₁ − q̃ = h vₙ₊₁, vₙ₊₁ − ṽ = h aₙ₊₁ with
+//! h = 2dt/3, q̃ = qₙ + (qₙ − qₙ₋₁)/3 and ṽ = vₙ + (vₙ − vₙ₋₁)/3: a backward-Euler step of
+//! length h from (q̃, ṽ) ([`Scheme::Bdf2`]).
 //! Rotations use world increments and the exact log-map gradient; gyroscopic torques of
 //! the thin segments are neglected.
 //! The Newton matrix is block-tree structured and solved in O(N) ([`BlockTree`]);
@@ -82,6 +87,18 @@ pub enum Dynamics {
     Inertial,
     /// Static equilibrium: minimise the potential alone (clamped bodies only).
     QuasiStatic,
+}
+
+/// Time discretisation of an inertial step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Scheme {
+    /// First order, L-stable, dissipates O(dt) of the motion's energy.
+    BackwardEuler,
+    /// Second order (BDF2), A-stable; a step falls back to backward Euler when it or
+    /// the step before it touches anything (BDF2's history does not hold across the
+    /// velocity jump of an impact), on the first step, after a step of another length
+    /// and after [`Stepper::forget_history`].
+    Bdf2,
 }
 
 /// Newton controls.
@@ -204,6 +221,9 @@ pub fn energy(body: &Body, mech: &Mechanics, state: &BodyState, loads: &Loads) -
 
 /// Step-start data: predicted pose, frozen world inertia, damped joint springs.
 struct StepFrame {
+    /// Length of the equivalent backward-Euler step, s: dt, or 2dt/3 for BDF2.
+    h_s: f64,
+    /// Pose the step's displacement is measured from: qₙ, or BDF2's q̃.
     start: Configuration,
     predicted: Configuration,
     /// Rotational inertia (with the fluid's added inertia), kg·m².
@@ -255,11 +275,22 @@ pub struct Stepper {
     previous_velocity: Option<Velocities>,
     /// Steps still to take on the plain prediction after [`Stepper::forget_history`].
     plain_steps: u8,
+    scheme: Scheme,
+    /// The state the last step started from, for BDF2.
+    previous: Option<PreviousStep>,
+}
+
+/// State at the start of the last step, and how it was taken.
+#[derive(Debug, Clone)]
+struct PreviousStep {
+    state: BodyState,
+    dt_s: f64,
+    touching: bool,
 }
 
 impl Stepper {
-    /// Workspace for `body`.
-    pub fn new(body: &Body) -> Self {
+    /// Workspace for `body`, stepping with `scheme`.
+    pub fn new(body: &Body, scheme: Scheme) -> Self {
         let n = body.segments.len();
         Stepper {
             tree: BlockTree::new(body.parents()),
@@ -267,6 +298,8 @@ impl Stepper {
             grad: vec![Vector6::zeros(); n],
             previous_velocity: None,
             plain_steps: 0,
+            scheme,
+            previous: None,
         }
     }
 
@@ -284,8 +317,26 @@ impl Stepper {
         dynamics: Dynamics,
         settings: &NewtonSettings,
     ) -> StepStats {
-        let frame = self.step_frame(body, mech, damping_time_s, state, loads, dt_s, dynamics);
         let touching = loads.contact.is_some_and(|c| !c.points.is_empty());
+        let previous = self.previous.take();
+        let history = previous.as_ref().filter(|p| {
+            self.scheme == Scheme::Bdf2
+                && dynamics == Dynamics::Inertial
+                && !touching
+                && !p.touching
+                && p.dt_s == dt_s
+        });
+        let frame = self.step_frame(
+            body,
+            mech,
+            damping_time_s,
+            state,
+            history.map(|p| &p.state),
+            loads,
+            dt_s,
+            dynamics,
+        );
+        let h_s = frame.h_s;
         let mut config = self.newton_start(&frame, state, &mech.length_m, dt_s, dynamics, touching);
         let mut stats = StepStats {
             iterations: 0,
@@ -302,7 +353,7 @@ impl Stepper {
             stats.iterations = iteration;
             let merit = match assembled.take() {
                 Some(merit) => merit,
-                None => self.assemble(body, mech, &frame, &config, loads, dt_s, dynamics, true),
+                None => self.assemble(body, mech, &frame, &config, loads, dynamics, true),
             };
             stats.residual = self.grad.iter().map(|g| g.amax()).fold(0.0, f64::max);
             if !(merit.is_finite() && stats.residual.is_finite()) {
@@ -343,8 +394,7 @@ impl Stepper {
                 // The full step's derivatives serve the next iteration if it is accepted
                 // and does not already meet the tolerance (the matrix is then at hand).
                 let reuse = alpha == 1.0 && full_norm > settings.tolerance;
-                let trial_merit =
-                    self.assemble(body, mech, &frame, &trial, loads, dt_s, dynamics, reuse);
+                let trial_merit = self.assemble(body, mech, &frame, &trial, loads, dynamics, reuse);
                 if trial_merit <= merit + 1e-4 * alpha * slope || alpha < 1e-10 {
                     if reuse {
                         assembled = Some(trial_merit);
@@ -361,15 +411,22 @@ impl Stepper {
                 break;
             }
         }
+        let mut started = previous.map_or_else(|| state.clone(), |p| p.state);
+        started.clone_from(state);
         if dynamics == Dynamics::Inertial {
             for i in 0..config.position_m.len() {
                 state.velocity_m_per_s[i] =
-                    (config.position_m[i] - frame.start.position_m[i]) / dt_s;
+                    (config.position_m[i] - frame.start.position_m[i]) / h_s;
                 state.angular_velocity_rad_per_s[i] =
-                    log(&(config.orientation[i] * frame.start.orientation[i].inverse())) / dt_s;
+                    log(&(config.orientation[i] * frame.start.orientation[i].inverse())) / h_s;
             }
         }
         state.config = config;
+        self.previous = (self.plain_steps == 0).then_some(PreviousStep {
+            state: started,
+            dt_s,
+            touching,
+        });
         stats
     }
 
@@ -432,10 +489,10 @@ impl Stepper {
                 let (v0, w0) = previous;
                 Configuration {
                     position_m: (0..v.len())
-                        .map(|i| frame.start.position_m[i] + dt_s * (2.0 * v[i] - v0[i]))
+                        .map(|i| state.config.position_m[i] + dt_s * (2.0 * v[i] - v0[i]))
                         .collect(),
                     orientation: (0..v.len())
-                        .map(|i| exp(&(dt_s * (2.0 * w[i] - w0[i]))) * frame.start.orientation[i])
+                        .map(|i| exp(&(dt_s * (2.0 * w[i] - w0[i]))) * state.config.orientation[i])
                         .collect(),
                 }
             }
@@ -445,6 +502,11 @@ impl Stepper {
         start
     }
 
+    /// The frame of a step from `state`; with `before` (the state one step of `dt_s`
+    /// earlier) a BDF2 step, otherwise backward Euler. BDF2 freezes the drag frames and
+    /// the added mass at the predicted end pose (at the start they would be O(dt) off and
+    /// cost the second order) and damps the joints from the extrapolated strain
+    /// (4εₙ − εₙ₋₁)/3, not the strain of q̃, which differs by O(dt²).
     #[allow(clippy::too_many_arguments)]
     fn step_frame(
         &self,
@@ -452,28 +514,62 @@ impl Stepper {
         mech: &Mechanics,
         damping_time_s: f64,
         state: &BodyState,
+        before: Option<&BodyState>,
         loads: &Loads,
         dt_s: f64,
         dynamics: Dynamics,
     ) -> StepFrame {
-        let start = state.config.clone();
-        let n = start.position_m.len();
+        let n = state.config.position_m.len();
         let inertial = dynamics == Dynamics::Inertial;
-        let predicted = if inertial {
-            Configuration {
-                position_m: (0..n)
-                    .map(|i| start.position_m[i] + dt_s * state.velocity_m_per_s[i])
-                    .collect(),
-                orientation: (0..n)
+        let (start, v, w, h_s) = match before {
+            Some(b) => {
+                let third = |now: &Vector3<f64>, then: &Vector3<f64>| now + (now - then) / 3.0;
+                let (c, c0) = (&state.config, &b.config);
+                let start = Configuration {
+                    position_m: (0..n)
+                        .map(|i| third(&c.position_m[i], &c0.position_m[i]))
+                        .collect(),
+                    orientation: (0..n)
+                        .map(|i| {
+                            let back = log(&(c.orientation[i] * c0.orientation[i].inverse()));
+                            exp(&(back / 3.0)) * c.orientation[i]
+                        })
+                        .collect(),
+                };
+                let v = (0..n)
+                    .map(|i| third(&state.velocity_m_per_s[i], &b.velocity_m_per_s[i]))
+                    .collect();
+                let w = (0..n)
                     .map(|i| {
-                        exp(&(dt_s * state.angular_velocity_rad_per_s[i])) * start.orientation[i]
+                        third(
+                            &state.angular_velocity_rad_per_s[i],
+                            &b.angular_velocity_rad_per_s[i],
+                        )
                     })
+                    .collect();
+                (start, v, w, 2.0 * dt_s / 3.0)
+            }
+            None => (
+                state.config.clone(),
+                state.velocity_m_per_s.clone(),
+                state.angular_velocity_rad_per_s.clone(),
+                dt_s,
+            ),
+        };
+        let predicted = if inertial {
+            let v: &Vec<Vector3<f64>> = &v;
+            let w: &Vec<Vector3<f64>> = &w;
+            Configuration {
+                position_m: (0..n).map(|i| start.position_m[i] + h_s * v[i]).collect(),
+                orientation: (0..n)
+                    .map(|i| exp(&(h_s * w[i])) * start.orientation[i])
                     .collect(),
             }
         } else {
             start.clone()
         };
-        let rotation: Vec<Matrix3<f64>> = start
+        let frozen = if before.is_some() { &predicted } else { &start };
+        let rotation: Vec<Matrix3<f64>> = frozen
             .orientation
             .iter()
             .map(|q| q.to_rotation_matrix().into_inner())
@@ -500,17 +596,31 @@ impl Stepper {
             }
         });
         let damping = if inertial { damping_time_s } else { 0.0 };
+        let strain = |joint, params, config| {
+            let (p, c) = joint_frames(joint, params, config);
+            joint_strain(&p, &c)
+        };
         let springs = body
             .joints
             .iter()
             .zip(&mech.joints)
             .map(|(joint, params)| {
-                let (p, c) = joint_frames(joint, params, &start);
-                let (theta_n, gap_n) = joint_strain(&p, &c);
-                JointSpring::with_damping(params, damping, dt_s, theta_n, gap_n)
+                let (theta_n, gap_n) = strain(joint, params, &state.config);
+                let (theta_n, gap_n) = match before {
+                    Some(b) => {
+                        let (theta_0, gap_0) = strain(joint, params, &b.config);
+                        (
+                            theta_n + (theta_n - theta_0) / 3.0,
+                            gap_n + (gap_n - gap_0) / 3.0,
+                        )
+                    }
+                    None => (theta_n, gap_n),
+                };
+                JointSpring::with_damping(params, damping, h_s, theta_n, gap_n)
             })
             .collect();
         StepFrame {
+            h_s,
             start,
             predicted,
             inertia_world,
@@ -528,7 +638,6 @@ impl Stepper {
         frame: &StepFrame,
         config: &Configuration,
         loads: &Loads,
-        dt_s: f64,
         dynamics: Dynamics,
         derivatives: bool,
     ) -> f64 {
@@ -539,6 +648,7 @@ impl Stepper {
         }
         let mut merit = 0.0;
         let inertial = dynamics == Dynamics::Inertial;
+        let dt_s = frame.h_s;
         for (i, seg) in body.segments.iter().enumerate() {
             let x = config.position_m[i];
             let q = config.orientation[i];

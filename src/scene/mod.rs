@@ -34,7 +34,7 @@ pub use initial::Initial;
 pub use light::{Light, Spot, W_PER_M2_PER_MW_PER_CM2};
 pub use material::MaterialSpec;
 pub use robot::{Clamp, Magnetization, Robot, Strip, Walker};
-pub use solver::Solver;
+pub use solver::{Integrator, Solver};
 pub use surroundings::{BoxObstacle, Floor};
 
 use crate::model::constants::STANDARD_GRAVITY_M_PER_S2;

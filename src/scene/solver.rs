@@ -39,6 +39,24 @@ pub struct Solver {
     /// Friction regularisation: a sticking point creeps at most at this speed, m/s,
     /// (0, 1]; default 1e-5 (1 % of a 1 mm/s gait).
     pub slip_speed_m_per_s: f64,
+    /// Time discretisation of the mechanics: `auto` (default: backward Euler when the
+    /// scene has a floor or obstacles, BDF2 otherwise), `bdf2` (second order; a step that
+    /// touches anything falls back to backward Euler) or `backward_euler` (first order).
+    pub integrator: Integrator,
+}
+
+/// Time discretisation of the mechanics step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Integrator {
+    /// Backward Euler with contact (where most steps touch and would fall back to it
+    /// anyway, and every lift-off would switch the scheme), BDF2 without.
+    #[default]
+    Auto,
+    /// First order, the most dissipative.
+    BackwardEuler,
+    /// Second order while nothing touches.
+    Bdf2,
 }
 
 impl Default for Solver {
@@ -52,6 +70,7 @@ impl Default for Solver {
             max_newton_iterations: 50,
             contact_stiffness_n_per_m: 100.0,
             slip_speed_m_per_s: 1e-5,
+            integrator: Integrator::default(),
         }
     }
 }

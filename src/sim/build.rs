@@ -5,10 +5,12 @@ use crate::model::collision::Obstacle;
 use crate::model::eigenstrain::RestShapeState;
 use crate::model::field::FieldProgram;
 use crate::model::fluid::{Bubble, FluidLoads};
+use crate::model::integrator::Scheme;
 use crate::model::light::{LightSource, Spot};
 use crate::model::material::Material;
 use crate::scene::{
-    Clamp, Environment, FieldSpec, Floor, Light, M3_PER_MICROLITRE, Magnetization, Robot,
+    Clamp, Environment, FieldSpec, Floor, Integrator, Light, M3_PER_MICROLITRE, Magnetization,
+    Robot,
 };
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 
@@ -141,6 +143,15 @@ pub fn obstacles(env: &Environment) -> Vec<Obstacle> {
 }
 
 /// Runtime light source of a scene light.
+/// The mechanics step's time discretisation; `contact`: the scene has solids to touch.
+pub fn scheme(integrator: Integrator, contact: bool) -> Scheme {
+    match integrator {
+        Integrator::Auto if contact => Scheme::BackwardEuler,
+        Integrator::BackwardEuler => Scheme::BackwardEuler,
+        Integrator::Auto | Integrator::Bdf2 => Scheme::Bdf2,
+    }
+}
+
 pub fn light_source(light: &Light) -> LightSource {
     LightSource {
         name: light.name.clone(),

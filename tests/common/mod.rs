@@ -34,7 +34,7 @@ pub fn steady_column(
 use gelsim::model::body::{Body, Sheet};
 use gelsim::model::eigenstrain::RestShapeState;
 use gelsim::model::integrator::{
-    BodyState, Configuration, Dynamics, Loads, Mechanics, NewtonSettings, Stepper,
+    BodyState, Configuration, Dynamics, Loads, Mechanics, NewtonSettings, Scheme, Stepper,
 };
 use gelsim::model::material::Material;
 use nalgebra::Vector3;
@@ -72,7 +72,7 @@ impl Cantilever {
             position_m: placement.position_m,
             orientation: placement.orientation,
         });
-        let stepper = Stepper::new(&body);
+        let stepper = Stepper::new(&body, Scheme::BackwardEuler);
         Cantilever {
             body,
             mech,
