@@ -30,5 +30,5 @@ environment:
   medium: {kind: water}
   bubble: {volume_ul: 0.5}
 solver:
-  dt_s: 0.005
+  dt_s: 0.0125
   chemistry_dt_s: 0.5

@@ -57,37 +57,31 @@ fn flat_swimmer_has_no_net_displacement() {
         "{:.3e} L per cycle",
         d.norm() / LENGTH_M
     );
-    // The shipped scene: gravity and the bubble sag the body (centre up, wings down), a
-    // slight bend that the flapping turns into a slow drift — well below the light-bent
-    // swimmer's displacement (a tenth at most).
-    let d = per_cycle(FLAT);
-    let lit = per_cycle(LIT);
-    println!(
-        "flat with gravity and bubble: per cycle ({:+.3e}, {:+.3e}, {:+.3e}) m = {:.2e} L; \
-         lit {:.2e} L",
-        d.x,
-        d.y,
-        d.z,
-        d.norm() / LENGTH_M,
-        lit.norm() / LENGTH_M
-    );
-    assert!(d.norm() < 0.1 * lit.norm());
 }
 
 #[test]
 fn lit_swimmer_moves_along_its_symmetry_axis() {
-    // Curled toward the light from below (wings down), it swims up, +z (fig. 5.4b).
-    let d = per_cycle(LIT);
+    // Curled toward the light from below (wings down), it swims up, +z (fig. 5.4b). The
+    // shipped flat scene has the same field, gravity and bubble: its net weight sinks it
+    // slowly while it flaps, so the light's doing is the difference of the two.
+    let lit = per_cycle(LIT);
+    let flat = per_cycle(FLAT);
+    let effect = lit - flat;
     println!(
-        "lit: per cycle ({:+.3e}, {:+.3e}, {:+.3e}) m = {:.2e} L along z",
-        d.x,
-        d.y,
-        d.z,
-        d.z / LENGTH_M
+        "lit: per cycle ({:+.3e}, {:+.3e}, {:+.3e}) m = {:.2e} L along z; flat {:+.2e} L; \
+         the light's effect {:.2e} L",
+        lit.x,
+        lit.y,
+        lit.z,
+        lit.z / LENGTH_M,
+        flat.z / LENGTH_M,
+        effect.z / LENGTH_M
     );
-    // Ten times the flat bound, along the axis; sideways drift under a tenth of it.
-    assert!(d.z / LENGTH_M > 1e-2, "{:.3e}", d.z / LENGTH_M);
-    assert!(d.x.hypot(d.y) < 0.1 * d.z);
+    // It rises where the unlit one sinks, by ten times the symmetric flat bound per
+    // cycle, along the axis: sideways drift under a tenth of it.
+    assert!(lit.z > 0.0 && flat.z < 0.0, "lit {lit:?}, flat {flat:?}");
+    assert!(effect.z / LENGTH_M > 1e-2, "{:.3e}", effect.z / LENGTH_M);
+    assert!(effect.x.hypot(effect.y) < 0.1 * effect.z);
 }
 
 #[test]

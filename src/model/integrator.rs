@@ -431,13 +431,15 @@ impl Stepper {
     }
 
     /// Start the velocity history anew (the loads changed, e.g. a command): the next two
-    /// steps start Newton from the plain prediction, so the extrapolation only ever uses
-    /// velocities of steps taken under the new loads. A body at rest carries rounding-level
-    /// velocities that differ with how long it rested; without this they would enter the
-    /// first extrapolation after the change, and the same command would act differently
-    /// (in the last bits) depending on when it arrived.
+    /// steps start Newton from the plain prediction and are backward Euler, so the
+    /// extrapolation and BDF2 only ever use states of steps taken under the new loads. A
+    /// body at rest carries rounding-level velocities that differ with how long it
+    /// rested; without this they would enter the first extrapolation after the change,
+    /// and the same command would act differently (in the last bits) depending on when
+    /// it arrived.
     pub fn forget_history(&mut self) {
         self.previous_velocity = None;
+        self.previous = None;
         self.plain_steps = 2;
     }
 

@@ -68,6 +68,9 @@ pub fn place(
         Robot::Walker(w) => (w.position_m, w.heading_deg, false),
     };
     let mut placement = body.rest_placement(rest);
+    if !clamped && matches!(robot, Robot::Strip(_)) {
+        level_chord(body, rest, &mut placement);
+    }
     if !clamped {
         let centroid = body
             .segments
@@ -104,6 +107,37 @@ pub fn place(
         }
     }
     placement
+}
+
+/// Turn a free strip's rest placement so that the chord from its root end to its tip
+/// end lies along +x: a symmetric bend then sits level, as a free symmetric strip does.
+/// Built from the root piece, the placement would keep that piece flat and tilt the rest
+/// of the strip, so that light strikes the two halves differently during pre-exposure
+/// (a one-sided bend), and by half a piece's turn more at each coarser resolution (an
+/// O(1/N) error in the rest shape).
+fn level_chord(body: &Body, rest: &[RestShapeState], placement: &mut Placement) {
+    let Some(strip) = body.limbs.first() else {
+        return;
+    };
+    let (Some(&first), Some(&last)) = (strip.segments.first(), strip.segments.last()) else {
+        return;
+    };
+    let end = |i: usize, sign: f64| {
+        let half = 0.5 * body.segments[i].current_length_m(&rest[i]);
+        placement.position_m[i] + placement.orientation[i] * Vector3::new(sign * half, 0.0, 0.0)
+    };
+    let chord = end(last, 1.0) - end(first, -1.0);
+    let Some(turn) = UnitQuaternion::rotation_between(&chord, &Vector3::x()) else {
+        return;
+    };
+    for (x, q) in placement
+        .position_m
+        .iter_mut()
+        .zip(placement.orientation.iter_mut())
+    {
+        *x = turn * *x;
+        *q = turn * *q;
+    }
 }
 
 fn pose(position_m: [f64; 3], heading_deg: f64) -> Isometry3<f64> {
