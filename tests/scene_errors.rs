@@ -363,6 +363,22 @@ fn first_layer_not_thinner_than_the_sheet() {
 }
 
 #[test]
+fn unknown_integrator_lists_the_integrators() {
+    let msg = error(&edit(
+        "chemistry_dt_s: 0.1",
+        "chemistry_dt_s: 0.1\n  integrator: rk4",
+    ));
+    assert_mentions(
+        &msg,
+        &[
+            "solver.integrator",
+            "rk4",
+            "`auto`, `backward_euler`, `bdf2`",
+        ],
+    );
+}
+
+#[test]
 fn unknown_preset_lists_the_presets() {
     let msg = error(&edit("preset: sp1", "preset: sp9"));
     assert_eq!(
