@@ -6,6 +6,16 @@
 //! solver's poses each step, so there are no rapier rigid bodies and nothing can fall
 //! asleep at mm/s. Tolerances follow `length_unit` (DESIGN.md §4.7): at the default of 1
 //! rapier would predict contacts 20 mm ahead, forty sheet thicknesses.
+//!
+//! The detection step is rapier's `PhysicsPipeline` with `dt = 0` (it returns after the
+//! broad and narrow phases), not its `CollisionPipeline`: the latter runs the broad phase
+//! at `length_unit` 1 whatever the scene says, so every tree leaf was fattened by 40 mm
+//! (0.04 length units) and every pair of pieces of a 30 mm robot stayed a narrow-phase
+//! pair: O(N²) pairs each step, each one a box–box separating-axis test and a pass of
+//! rapier's pair bookkeeping (83 % of the 120-segment swimmer's step). The broad phase
+//! now runs at a length unit whose leaf margin is at most one piece long
+//! ([`broad_phase_length_unit`]), with the prediction distance unchanged, so only pieces
+//! that come near each other pair up.
 
 use super::body::{Attachment, Body};
 use super::contact::{ContactLaw, ContactPoint, Partner};
@@ -14,10 +24,11 @@ use super::squeeze_film::face_damping_n_s_per_m;
 use nalgebra::{UnitQuaternion, Vector3};
 use rapier3d_f64::glamx::{DQuat, DVec3};
 use rapier3d_f64::prelude::{
-    ActiveCollisionTypes, ActiveHooks, BroadPhaseBvh, ColliderBuilder, ColliderHandle, ColliderSet,
-    CollisionPipeline, Group, IntegrationParameters, InteractionGroups, InteractionTestMode,
-    IslandManager, NarrowPhase, PairContacts, PairFilterContext, PhysicsHooks, Pose, RigidBodySet,
-    SharedShape, SolverFlags,
+    ActiveCollisionTypes, ActiveHooks, BroadPhaseBvh, BvhOptimizationStrategy, CCDSolver,
+    ColliderBuilder, ColliderHandle, ColliderSet, Group, ImpulseJointSet, IntegrationParameters,
+    InteractionGroups, InteractionTestMode, IslandManager, MultibodyJointSet, NarrowPhase,
+    PairContacts, PairFilterContext, PhysicsHooks, PhysicsPipeline, Pose, RigidBodySet,
+    SharedShape, SoftBodySet, SolverFlags,
 };
 
 /// A static obstacle.
@@ -112,11 +123,48 @@ pub struct CollisionWorld {
     islands: IslandManager,
     broad_phase: BroadPhaseBvh,
     narrow_phase: NarrowPhase,
+    /// The empty joint, soft-body and CCD sets the physics pipeline takes.
+    unused: UnusedSets,
+    pipeline: DetectionPipeline,
+    /// Detection only (`dt = 0`); the prediction distance of the robot's scale, the
+    /// broad-phase margin of its pieces ([`broad_phase_length_unit`]).
+    params: IntegrationParameters,
     pieces: Vec<ColliderHandle>,
     piece_lengths_m: Vec<f64>,
     obstacles: Vec<Obstacle>,
     filter: NeighbourFilter,
     prediction_m: f64,
+    /// Pairs with contact points, (lower tag, higher tag, handles), reused every step.
+    touching: Vec<(u128, u128, ColliderHandle, ColliderHandle)>,
+}
+
+/// Sets rapier's physics pipeline needs besides colliders; always empty here.
+#[derive(Clone, Default)]
+struct UnusedSets {
+    impulse_joints: ImpulseJointSet,
+    multibody_joints: MultibodyJointSet,
+    soft_bodies: SoftBodySet,
+    ccd: CCDSolver,
+}
+
+/// rapier's physics pipeline used for detection only. With `dt = 0` it keeps nothing
+/// between steps (the broad phase never lends it its tree: see [`CollisionWorld::new`]),
+/// so a clone of the world takes a fresh one.
+struct DetectionPipeline(PhysicsPipeline);
+
+impl DetectionPipeline {
+    fn new() -> Self {
+        let mut pipeline = PhysicsPipeline::new();
+        // Its timers would read the clock some twenty times a step.
+        pipeline.counters.disable();
+        DetectionPipeline(pipeline)
+    }
+}
+
+impl Clone for DetectionPipeline {
+    fn clone(&self) -> Self {
+        Self::new()
+    }
 }
 
 impl std::fmt::Debug for CollisionWorld {
@@ -213,21 +261,41 @@ impl CollisionWorld {
         let filter = NeighbourFilter {
             excluded: excluded_neighbours(body, lengths_m),
         };
+        let (length_unit, normalized_prediction_distance) =
+            broad_phase_length_unit(settings.length_unit_m, lengths_m);
         let params = IntegrationParameters {
-            length_unit: settings.length_unit_m,
+            length_unit,
+            normalized_prediction_distance,
+            // Detection only: the pipeline returns after the narrow phase.
+            dt: 0.0,
+            // What rapier's CollisionPipeline passes its narrow phase: no clustering of
+            // manifolds for its solver, no recycling of a pair's contacts from the last
+            // step (the manifold points read below are the same either way).
+            contact_clustering: false,
+            contact_recycling: false,
             ..IntegrationParameters::default()
         };
         CollisionWorld {
             colliders,
             bodies: RigidBodySet::new(),
             islands: IslandManager::new(),
-            broad_phase: BroadPhaseBvh::new(),
+            // Without incremental optimisation the broad phase never hands its tree to
+            // the pipeline to optimise between steps (which would leave a clone of the
+            // world, a snapshot of the simulation, without one). The tree of a body's
+            // pieces keeps its quality anyway: rapier re-inserts the leaves of a step that
+            // moves few of them out of their margins, and the chain's pieces stay next to
+            // their neighbours along it.
+            broad_phase: BroadPhaseBvh::with_optimization_strategy(BvhOptimizationStrategy::None),
             narrow_phase: NarrowPhase::new(),
+            unused: UnusedSets::default(),
+            pipeline: DetectionPipeline::new(),
             pieces,
             piece_lengths_m: lengths_m.to_vec(),
             obstacles: obstacles.to_vec(),
             filter,
             prediction_m: params.prediction_distance(),
+            params,
+            touching: Vec::new(),
         }
     }
 
@@ -246,6 +314,28 @@ impl CollisionWorld {
         law: &ContactLaw,
         out: &mut Vec<ContactPoint>,
     ) {
+        self.place_pieces(body, config, lengths_m);
+        let unused = &mut self.unused;
+        self.pipeline.0.step(
+            DVec3::ZERO,
+            &self.params,
+            &mut self.islands,
+            &mut self.broad_phase,
+            &mut self.narrow_phase,
+            &mut self.bodies,
+            &mut self.colliders,
+            &mut unused.impulse_joints,
+            &mut unused.multibody_joints,
+            &mut unused.soft_bodies,
+            &mut unused.ccd,
+            &self.filter,
+            &(),
+        );
+        self.collect_points(body, config, lengths_m, law, out);
+    }
+
+    /// Move the colliders to `config`, resizing pieces whose length changed.
+    fn place_pieces(&mut self, body: &Body, config: &Configuration, lengths_m: &[f64]) {
         for (i, handle) in self.pieces.iter().enumerate() {
             let collider = &mut self.colliders[*handle];
             if lengths_m[i] != self.piece_lengths_m[i] {
@@ -255,7 +345,22 @@ impl CollisionWorld {
             }
             collider.set_position(pose(&config.position_m[i], &config.orientation[i]));
         }
-        CollisionPipeline::new().step(
+    }
+
+    /// [`CollisionWorld::detect`] as it was before issue 7, through rapier's
+    /// `CollisionPipeline` (its broad phase at length unit 1, every pair of pieces a
+    /// narrow-phase pair): the reference that the pruned detection must reproduce.
+    #[cfg(test)]
+    pub(crate) fn detect_through_collision_pipeline(
+        &mut self,
+        body: &Body,
+        config: &Configuration,
+        lengths_m: &[f64],
+        law: &ContactLaw,
+        out: &mut Vec<ContactPoint>,
+    ) {
+        self.place_pieces(body, config, lengths_m);
+        rapier3d_f64::prelude::CollisionPipeline::new().step(
             self.prediction_m,
             &mut self.islands,
             &mut self.broad_phase,
@@ -265,8 +370,51 @@ impl CollisionWorld {
             &self.filter,
             &(),
         );
-        out.clear();
+        self.collect_points(body, config, lengths_m, law, out);
+    }
+
+    /// Number of pairs in rapier's narrow phase (the work it does each step).
+    #[cfg(test)]
+    pub(crate) fn narrow_phase_pairs(&self) -> usize {
+        self.narrow_phase.contact_pairs().count()
+    }
+
+    /// The contact points of the narrow phase's pairs, ordered by piece and partner (not
+    /// by rapier's pair bookkeeping, which depends on when pairs came near), each pair's
+    /// points in its manifolds' order.
+    fn collect_points(
+        &mut self,
+        body: &Body,
+        config: &Configuration,
+        lengths_m: &[f64],
+        law: &ContactLaw,
+        out: &mut Vec<ContactPoint>,
+    ) {
+        self.touching.clear();
         for pair in self.narrow_phase.contact_pairs() {
+            let PairContacts::Rigid(rigid) = &pair.contacts else {
+                continue;
+            };
+            if rigid.manifolds.iter().all(|m| m.points.is_empty()) {
+                continue;
+            }
+            let tag1 = self.colliders[pair.collider1].user_data;
+            let tag2 = self.colliders[pair.collider2].user_data;
+            self.touching.push((
+                tag1.min(tag2),
+                tag1.max(tag2),
+                pair.collider1,
+                pair.collider2,
+            ));
+        }
+        // A pair's tags are unique to it.
+        self.touching
+            .sort_unstable_by_key(|&(low, high, ..)| (low, high));
+        out.clear();
+        for &(_, _, collider1, collider2) in &self.touching {
+            let Some(pair) = self.narrow_phase.contact_pair(collider1, collider2) else {
+                continue;
+            };
             let PairContacts::Rigid(rigid) = &pair.contacts else {
                 continue;
             };
@@ -350,6 +498,48 @@ impl CollisionWorld {
     }
 }
 
+/// rapier's default prediction distance in length units (`IntegrationParameters`).
+const PREDICTION_LENGTH_UNITS: f64 = 0.02;
+
+/// The margin by which rapier 0.36's broad phase fattens every tree leaf, in length
+/// units (`BroadPhaseBvh::CHANGE_DETECTION_FACTOR`): a leaf is re-fitted, and its pairs
+/// re-checked, only when its box leaves the margin; pieces whose fattened boxes overlap
+/// stay narrow-phase pairs.
+const BROAD_PHASE_MARGIN_LENGTH_UNITS: f64 = 0.04;
+
+/// Largest broad-phase margin as a fraction of the shortest piece.
+const BROAD_PHASE_MARGIN_PIECE_FRACTION: f64 = 1.0;
+
+/// rapier's `length_unit` and normalized prediction distance for a robot of scale
+/// `scale_m` made of pieces `lengths_m` long: the prediction distance stays
+/// [`PREDICTION_LENGTH_UNITS`] × `scale_m` (DESIGN.md §4.7), while the length unit is
+/// `scale_m` halved until the broad-phase margin is at most
+/// [`BROAD_PHASE_MARGIN_PIECE_FRACTION`] of the shortest piece. At the robot's scale the
+/// margin would be 1.2 mm for the 30 mm swimmer, so a piece would pair with every piece
+/// within 2.4 mm along the strip (13 pairs per piece at 120 segments, O(N²) in all).
+/// Halving (by powers of two) keeps the prediction distance the same to the bit. The
+/// margin does not decide which contact points are found (rapier keeps a pair while
+/// the margins overlap, and finds points only within the prediction distance), only how
+/// often a moving piece's leaf is re-fitted, with one exception: parry keeps a
+/// manifold's points from step to step while they slide less than 1 mm (a fixed 1e-6 m²
+/// in `ContactManifold::try_update_contacts`), however far apart the pieces move along
+/// the normal, and such stale points now end when the two margins part. With a margin
+/// of a quarter piece that happened on the curling 120-piece strip (points 0.7–1.1 mm
+/// apart, beyond the 0.6 mm prediction distance); at one piece it did not
+/// (`sim::tests::pruned_detection_finds_the_collision_pipelines_points`).
+fn broad_phase_length_unit(scale_m: f64, lengths_m: &[f64]) -> (f64, f64) {
+    let shortest_m = lengths_m.iter().copied().fold(f64::INFINITY, f64::min);
+    let mut halvings = 0;
+    while halvings < 20
+        && BROAD_PHASE_MARGIN_LENGTH_UNITS * scale_m / f64::from(1u32 << halvings)
+            > BROAD_PHASE_MARGIN_PIECE_FRACTION * shortest_m
+    {
+        halvings += 1;
+    }
+    let factor = f64::from(1u32 << halvings);
+    (scale_m / factor, PREDICTION_LENGTH_UNITS * factor)
+}
+
 /// For every piece, the pieces it never collides with (sorted): those at most
 /// [`NEIGHBOUR_EXCLUSION_JOINTS`] joints away, and those whose material distance along
 /// the body (through the pieces between them, at `lengths_m`) is shorter than
@@ -415,6 +605,28 @@ mod tests {
 
     fn lengths(body: &Body) -> Vec<f64> {
         body.segments.iter().map(|s| s.length_m).collect()
+    }
+
+    #[test]
+    fn broad_phase_margin_follows_the_pieces_and_prediction_stays() {
+        // The 30 mm swimmer strip at 30 and 120 pieces, the 7.5 mm walker at 6 per limb.
+        for (scale, piece) in [(0.03, 1e-3), (0.03, 0.25e-3), (7.5e-3, 2.5e-3 / 6.0)] {
+            let (unit, normalized) = broad_phase_length_unit(scale, &[5e-3, piece]);
+            let margin = BROAD_PHASE_MARGIN_LENGTH_UNITS * unit;
+            assert!(margin <= BROAD_PHASE_MARGIN_PIECE_FRACTION * piece);
+            assert!(2.0 * margin > BROAD_PHASE_MARGIN_PIECE_FRACTION * piece);
+            let params = IntegrationParameters {
+                length_unit: unit,
+                normalized_prediction_distance: normalized,
+                ..IntegrationParameters::default()
+            };
+            // Bit for bit the prediction distance of the robot's scale.
+            let at_scale = IntegrationParameters {
+                length_unit: scale,
+                ..IntegrationParameters::default()
+            };
+            assert_eq!(params.prediction_distance(), at_scale.prediction_distance());
+        }
     }
 
     #[test]

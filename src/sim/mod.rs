@@ -501,6 +501,62 @@ impl Simulation {
 mod tests {
     use super::*;
 
+    /// The pruned detection (rapier's broad phase at the pieces' scale, issue 7) hands the
+    /// model the very contact points, bit for bit, of rapier's `CollisionPipeline`, which
+    /// kept every pair of pieces in its narrow phase: on the lit walker on its floor and
+    /// on a strip curling into a closed shape against itself (shipped `strip_lit` at 4800
+    /// mW/cm² with τ_sw = 10 s, as in `tests/stability.rs`), at every step, with far fewer
+    /// narrow-phase pairs.
+    #[test]
+    fn pruned_detection_finds_the_collision_pipelines_points() {
+        let read = |name: &str| {
+            std::fs::read_to_string(format!(
+                "{}/launch_configs/{name}.yaml",
+                env!("CARGO_MANIFEST_DIR")
+            ))
+            .unwrap()
+        };
+        let curl = read("strip_lit")
+            .replace("intensity_mw_per_cm2: 96", "intensity_mw_per_cm2: 4800")
+            .replace("preset: sp1", "preset: sp1\n  swelling_time_s: 10")
+            .replace(
+                "chemistry_dt_s: 0.5",
+                "chemistry_dt_s: 0.5\n  max_newton_iterations: 200",
+            );
+        // (scene, steps, fewest steps with contact points): the walker stands on its
+        // floor throughout; the strip's ends meet after about 6 s.
+        for (yaml, steps, touching) in [(read("walker_floor_lit"), 1000, 1000), (curl, 800, 100)] {
+            let mut sim = Simulation::from_scene(&Scene::from_yaml_str(&yaml).unwrap()).unwrap();
+            let mut reference = sim.collision.clone().expect("detects contacts");
+            let mut points = Vec::new();
+            let (mut steps_touching, mut pairs, mut reference_pairs) = (0, 0, 0);
+            for step in 0..steps {
+                let start = sim.state.config.clone();
+                sim.step().unwrap();
+                // The step detected at its start, with the piece lengths it stepped with.
+                reference.detect_through_collision_pipeline(
+                    &sim.body,
+                    &start,
+                    &sim.mech.length_m,
+                    &sim.contact_law,
+                    &mut points,
+                );
+                assert_eq!(points, sim.contacts, "step {step}");
+                steps_touching += usize::from(!points.is_empty());
+                pairs += sim.collision.as_ref().unwrap().narrow_phase_pairs();
+                reference_pairs += reference.narrow_phase_pairs();
+            }
+            assert!(
+                steps_touching >= touching,
+                "{steps_touching} steps touching"
+            );
+            assert!(
+                3 * pairs < reference_pairs,
+                "{pairs} vs {reference_pairs} pairs"
+            );
+        }
+    }
+
     /// The guard names each kind of quantity it checks, with the piece.
     #[test]
     fn the_guard_names_the_quantity_and_the_piece() {
