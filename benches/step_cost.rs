@@ -3,6 +3,14 @@
 //! floor, where contact detection dominates), and one photochemistry column step
 //! against the layer count. `cargo bench --bench step_cost`; throughput is per segment
 //! (per layer), so linear cost shows as a constant time per element.
+//!
+//! Every segment count is timed over the same stretch of sim time: the steps of a fixed
+//! window after the settling steps, replayed from a snapshot (the snapshot's clone is not
+//! timed). Stepping on for as many steps as criterion asks would time each count at a
+//! different stage of the run (criterion runs ~30 times more steps at 10 segments than
+//! at 160): the cantilever's ringing decays from 2.5 to 1 Newton iteration per step, so
+//! its coarse counts were timed settled and its fine ones ringing, which made a cost
+//! linear per iteration look 29-fold over a 16-fold range.
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use gelsim::bench::{Setting, with_setting};
@@ -12,7 +20,7 @@ use gelsim::model::photochem::{PhotoColumn, PhotoKinetics};
 use gelsim::scene::Scene;
 use gelsim::sim::Simulation;
 use std::hint::black_box;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 /// A shipped scene at `segments` (its own dt and layers).
 fn scene_at(yaml: &str, segments: u32) -> Scene {
@@ -25,17 +33,34 @@ fn scene_at(yaml: &str, segments: u32) -> Scene {
     with_setting(&scene, &setting)
 }
 
-/// One step of `yaml` at each segment count, after `settle` steps (past start-up).
-fn steps(c: &mut Criterion, name: &str, yaml: &str, counts: &[u32], settle: usize) {
+/// Mean time of one step of `yaml` at each segment count over the `window` steps that
+/// follow `settle` steps (past start-up), replayed from a snapshot as often as criterion
+/// asks for steps.
+fn steps(c: &mut Criterion, name: &str, yaml: &str, counts: &[u32], settle: usize, window: usize) {
     let mut group = c.benchmark_group(name);
     for &n in counts {
-        let mut sim = Simulation::from_scene(&scene_at(yaml, n)).expect("builds");
+        let mut start = Simulation::from_scene(&scene_at(yaml, n)).expect("builds");
         for _ in 0..settle {
-            sim.step().expect("steps");
+            start.step().expect("steps");
         }
-        group.throughput(Throughput::Elements(sim.body().segments.len() as u64));
+        group.throughput(Throughput::Elements(start.body().segments.len() as u64));
         group.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, _| {
-            b.iter(|| black_box(sim.step().expect("steps")))
+            let mut sim = start.clone();
+            let mut taken = 0;
+            b.iter_custom(|iters| {
+                let mut total = Duration::ZERO;
+                for _ in 0..iters {
+                    if taken == window {
+                        sim = start.clone();
+                        taken = 0;
+                    }
+                    let t = Instant::now();
+                    black_box(sim.step().expect("steps"));
+                    total += t.elapsed();
+                    taken += 1;
+                }
+                total
+            })
         });
     }
     group.finish();
@@ -48,6 +73,8 @@ fn mechanics(c: &mut Criterion) {
         include_str!("../launch_configs/cantilever_elastica.yaml"),
         &[10, 20, 40, 80, 160],
         200,
+        // 1 s of the ringing at 1 ms.
+        1000,
     );
     steps(
         c,
@@ -55,6 +82,8 @@ fn mechanics(c: &mut Criterion) {
         include_str!("../launch_configs/swimmer_lit.yaml"),
         &[15, 30, 60, 120],
         100,
+        // One 1 Hz stroke at 5 ms.
+        200,
     );
     steps(
         c,
@@ -62,6 +91,8 @@ fn mechanics(c: &mut Criterion) {
         include_str!("../launch_configs/walker_floor_lit.yaml"),
         &[3, 6, 12, 24],
         200,
+        // One 0.7 Hz gait cycle at 5 ms.
+        286,
     );
 }
 
