@@ -503,7 +503,8 @@ mod tests {
 
     /// The pruned detection (rapier's broad phase at the pieces' scale, issue 7) hands the
     /// model the very contact points, bit for bit, of rapier's `CollisionPipeline`, which
-    /// kept every pair of pieces in its narrow phase: on the lit walker on its floor and
+    /// kept every pair of pieces in its narrow phase (both listed by piece and partner;
+    /// the old code listed them in rapier's pair order): on the lit walker on its floor and
     /// on a strip curling into a closed shape against itself (shipped `strip_lit` at 4800
     /// mW/cm² with τ_sw = 10 s, as in `tests/stability.rs`), at every step, with far fewer
     /// narrow-phase pairs.
