@@ -13,7 +13,7 @@ robot:
   length_m: 0.030
   width_m: 0.005
   thickness_m: 0.0005
-  segments: 30
+  segments: 40
   magnetization: mirrored
 material:
   preset: pa
