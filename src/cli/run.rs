@@ -52,10 +52,11 @@ pub fn check(path: &Path) -> Result<(), Box<dyn Error>> {
     let (scene, sim) = load(path)?;
     println!("{}: valid scene \"{}\"", path.display(), scene.name);
     println!(
-        "  {} pieces, {} joints, dt {} s, duration {} s",
+        "  {} pieces, {} joints, dt {} s ({}), duration {} s",
         sim.body().segments.len(),
         sim.body().joints.len(),
         sim.dt_s(),
+        sim.scheme(),
         scene.duration_s
     );
     println!("sub-models:");
@@ -129,8 +130,10 @@ pub fn run(
         ctrlc::set_handler(move || stop.store(true, Ordering::SeqCst))?;
     }
     eprintln!(
-        "scene \"{}\": {duration_s} s of sim time; sub-models:",
-        scene.name
+        "scene \"{}\": {duration_s} s of sim time, dt {} s ({}); sub-models:",
+        scene.name,
+        sim.dt_s(),
+        sim.scheme()
     );
     eprint!("{}", sim.submodels());
     let mut trace = trace

@@ -101,6 +101,16 @@ pub enum Scheme {
     Bdf2,
 }
 
+impl std::fmt::Display for Scheme {
+    /// The scene file's name of the scheme (`solver.integrator`).
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Scheme::BackwardEuler => "backward_euler",
+            Scheme::Bdf2 => "bdf2",
+        })
+    }
+}
+
 /// Newton controls.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct NewtonSettings {
@@ -428,6 +438,11 @@ impl Stepper {
             touching,
         });
         stats
+    }
+
+    /// The time discretisation this stepper uses.
+    pub fn scheme(&self) -> Scheme {
+        self.scheme
     }
 
     /// Start the velocity history anew (the loads changed, e.g. a command): the next two

@@ -447,6 +447,11 @@ impl Simulation {
         &self.submodels
     }
 
+    /// The mechanics step's time discretisation (`solver.integrator` resolved).
+    pub fn scheme(&self) -> crate::model::integrator::Scheme {
+        self.stepper.scheme()
+    }
+
     /// Solver totals.
     pub fn health(&self) -> SolverHealth {
         self.health
