@@ -25,6 +25,7 @@ use super::fluid::FluidLoads;
 use super::so3::{exp, left_jacobian_inverse, log, rotated_vector_hessian};
 use super::tree_solver::BlockTree;
 use nalgebra::{Matrix3, Matrix6, UnitQuaternion, Vector3, Vector6};
+use std::borrow::Cow;
 
 /// Positions and orientations of every piece.
 #[derive(Debug, Clone, PartialEq)]
@@ -421,8 +422,12 @@ impl Stepper {
                 break;
             }
         }
-        let mut started = previous.map_or_else(|| state.clone(), |p| p.state);
-        started.clone_from(state);
+        // BDF2 keeps the state this step started from (reusing the last one's storage).
+        let started = (self.scheme == Scheme::Bdf2).then(|| {
+            let mut started = previous.map_or_else(|| state.clone(), |p| p.state);
+            started.clone_from(state);
+            started
+        });
         if dynamics == Dynamics::Inertial {
             for i in 0..config.position_m.len() {
                 state.velocity_m_per_s[i] =
@@ -432,11 +437,13 @@ impl Stepper {
             }
         }
         state.config = config;
-        self.previous = (self.plain_steps == 0).then_some(PreviousStep {
-            state: started,
-            dt_s,
-            touching,
-        });
+        self.previous = started
+            .filter(|_| self.plain_steps == 0)
+            .map(|state| PreviousStep {
+                state,
+                dt_s,
+                touching,
+            });
         stats
     }
 
@@ -564,18 +571,16 @@ impl Stepper {
                         )
                     })
                     .collect();
-                (start, v, w, 2.0 * dt_s / 3.0)
+                (start, Cow::Owned(v), Cow::Owned(w), 2.0 * dt_s / 3.0)
             }
             None => (
                 state.config.clone(),
-                state.velocity_m_per_s.clone(),
-                state.angular_velocity_rad_per_s.clone(),
+                Cow::Borrowed(&state.velocity_m_per_s),
+                Cow::Borrowed(&state.angular_velocity_rad_per_s),
                 dt_s,
             ),
         };
         let predicted = if inertial {
-            let v: &Vec<Vector3<f64>> = &v;
-            let w: &Vec<Vector3<f64>> = &w;
             Configuration {
                 position_m: (0..n).map(|i| start.position_m[i] + h_s * v[i]).collect(),
                 orientation: (0..n)

@@ -1,7 +1,7 @@
 //! The node's shared topics (`/tf`, `/clock`, `/diagnostics`) and their schedules.
 
 use super::recording::Recording;
-use super::robot::{RobotView, publisher};
+use super::robot::{RobotView, publisher, send};
 use super::{PublishRates, WORLD_FRAME};
 use crate::ros::convert;
 use crate::ros::messages::{Clock, DiagnosticArray, DiagnosticStatus, TFMessage};
@@ -85,10 +85,7 @@ impl Outputs {
         rec: &mut Recording,
     ) -> Result<Option<Vec<Observation>>, Box<dyn Error>> {
         if self.due.clock.due(t_s) {
-            rec.write("/clock", t_s, &convert::clock(t_s));
-            self.clock
-                .publish(convert::clock(t_s))
-                .map_err(|e| format!("/clock: {e:?}"))?;
+            send(rec, &self.clock, "/clock", t_s, convert::clock(t_s))?;
         }
         let mut published = None;
         if self.due.state.due(t_s) {
@@ -104,10 +101,7 @@ impl Outputs {
                 .map(|((_, io), o)| convert::base_transform(o, WORLD_FRAME, &io.namespace))
                 .collect();
             let message = TFMessage { transforms };
-            rec.write("/tf", t_s, &message);
-            self.tf
-                .publish(message)
-                .map_err(|e| format!("/tf: {e:?}"))?;
+            send(rec, &self.tf, "/tf", t_s, message)?;
             published = Some(observations);
         }
         if self.due.body.due(t_s) {
@@ -126,10 +120,7 @@ impl Outputs {
                 header: convert::header(t_s, ""),
                 status,
             };
-            rec.write("/diagnostics", t_s, &message);
-            self.diagnostics
-                .publish(message)
-                .map_err(|e| format!("/diagnostics: {e:?}"))?;
+            send(rec, &self.diagnostics, "/diagnostics", t_s, message)?;
         }
         Ok(published)
     }

@@ -45,6 +45,21 @@ pub(super) fn publisher<M: RosMessage + Serialize>(
     Ok(node.create_publisher(&topic, Some(qos))?)
 }
 
+/// Record `msg` on `topic` at sim time `time_s`, then publish it; a failed publish names
+/// the topic.
+pub(super) fn send<M: RosMessage + Serialize>(
+    rec: &mut Recording,
+    publisher: &Publisher<M>,
+    topic: &str,
+    time_s: f64,
+    msg: M,
+) -> Result<(), String> {
+    rec.write(topic, time_s, &msg);
+    publisher
+        .publish(msg)
+        .map_err(|e| format!("{topic}: {e:?}"))
+}
+
 pub(super) fn subscription<M: RosMessage + DeserializeOwned + 'static>(
     node: &mut Node,
     name: &str,
@@ -214,8 +229,14 @@ impl RobotIo {
         let ns = &self.namespace;
         let pose = convert::pose_stamped(o, WORLD_FRAME);
         let span = convert::leg_span(o, &self.base_frame());
-        rec.write(&record::topic(ns, "pose"), o.time_s, &pose);
-        rec.write(&record::topic(ns, "leg_span"), o.time_s, &span);
+        send(rec, &self.pose, &record::topic(ns, "pose"), o.time_s, pose)?;
+        send(
+            rec,
+            &self.leg_span,
+            &record::topic(ns, "leg_span"),
+            o.time_s,
+            span,
+        )?;
         // Not published (the node's field input is `<ns>/magnetic_field`), but recorded
         // so that a node recording holds what a `gelsim run` recording does.
         rec.write(
@@ -223,12 +244,6 @@ impl RobotIo {
             o.time_s,
             &convert::magnetic_field(o, WORLD_FRAME),
         );
-        self.pose
-            .publish(pose)
-            .map_err(|e| format!("{}/pose: {e:?}", self.namespace))?;
-        self.leg_span
-            .publish(span)
-            .map_err(|e| format!("{}/leg_span: {e:?}", self.namespace))?;
         Ok(())
     }
 
@@ -242,14 +257,20 @@ impl RobotIo {
         let state = convert::body_state(&o, WORLD_FRAME);
         let header = convert::header(o.time_s, WORLD_FRAME);
         let markers = body_markers(sim, &self.namespace, &header);
-        rec.write(&record::topic(ns, "body_state"), o.time_s, &state);
-        rec.write(&record::topic(ns, "markers"), o.time_s, &markers);
-        self.body_state
-            .publish(state)
-            .map_err(|e| format!("{}/body_state: {e:?}", self.namespace))?;
-        self.markers
-            .publish(markers)
-            .map_err(|e| format!("{}/markers: {e:?}", self.namespace))?;
+        send(
+            rec,
+            &self.body_state,
+            &record::topic(ns, "body_state"),
+            o.time_s,
+            state,
+        )?;
+        send(
+            rec,
+            &self.markers,
+            &record::topic(ns, "markers"),
+            o.time_s,
+            markers,
+        )?;
         Ok(())
     }
 
