@@ -1,4 +1,4 @@
-//! Steady rest curvature of a 0.5 mm sp1 sheet lit from the top is not monotonic in
+//! Steady rest curvature along the wires of a 0.5 mm sp1 sheet lit from the top is not monotonic in
 //! intensity (DESIGN.md §4.3): it peaks when the bleached front is inside the sheet and
 //! collapses when the sheet bleaches through (4800 mW/cm²).
 
@@ -39,7 +39,11 @@ fn curvature_rises_then_falls_with_intensity() {
     for intensity in INTENSITIES_MW_PER_CM2 {
         let flux = m.photon_flux_einstein(10.0 * intensity);
         let (column, _) = steady_column(&grid, &k, flux, 0.0);
-        let strain: Vec<f64> = column.sp().iter().map(|&r| law.log_strain(r)).collect();
+        let strain: Vec<f64> = column
+            .sp()
+            .iter()
+            .map(|&r| law.log_strains(r).along_wires)
+            .collect();
         let modulus: Vec<f64> = column
             .sp()
             .iter()

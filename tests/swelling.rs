@@ -103,10 +103,18 @@ fn minimise_isotropic(m: &Material, chi: f64, r: f64) -> f64 {
     0.5 * (lo + hi)
 }
 
+/// sp1's network without nanowires (γ = 0): free swelling is isotropic.
+fn sp1_without_wires() -> Material {
+    Material {
+        reinforcement_gamma: 0.0,
+        ..Material::sp1()
+    }
+}
+
 #[test]
 fn energy_minimiser_is_the_free_swelling_stretch() {
     // sp2 and pa share sp1's network and α, so one preset covers all three.
-    let m = Material::sp1();
+    let m = sp1_without_wires();
     let law = SwellingLaw::new(&m);
     for r in [0.0, 0.1, 0.37, 0.5, 0.8, 1.0] {
         let minimiser = minimise_isotropic(&m, law.chi(), r);
@@ -127,17 +135,72 @@ fn energy_minimiser_is_the_free_swelling_stretch() {
     }
 }
 
+/// With nanowires (eq. 4.2) the free-swelling state F = diag(λ_A, λ_⊥, λ_⊥) of the law is
+/// a stationary point and a minimum of the full energy, checked by central differences of
+/// `reference_energy_density_pa` (which writes U_aniso independently of the solver).
+#[test]
+fn reinforced_free_swelling_is_the_energy_minimum() {
+    for gamma in [1.0, 4.0] {
+        let m = Material {
+            reinforcement_gamma: gamma,
+            ..Material::sp1()
+        };
+        let law = SwellingLaw::new(&m);
+        let g_ref = m.dry_network_modulus_pa() * m.reference_polymer_fraction.cbrt();
+        for r in [0.2, 0.6, 1.0] {
+            let e = law.log_strains(r);
+            let (a, t) = (e.along_wires.exp(), e.across_wires.exp());
+            let w = |a: f64, t: f64| reference_energy_density_pa(&m, law.chi(), [a, t, t], r);
+            // Fourth-order central differences: truncation d⁴ W⁽⁵⁾/30 ≈ 1e-14 G.
+            let d = 1e-4;
+            let stencil = |f: &dyn Fn(f64) -> f64| {
+                (8.0 * (f(d) - f(-d)) - (f(2.0 * d) - f(-2.0 * d))) / (12.0 * d)
+            };
+            let slope_a = stencil(&|h| w(a + h, t));
+            let slope_t = stencil(&|h| w(a, t + h));
+            println!(
+                "γ {gamma} r {r}: λ_A {a:.6} λ_⊥ {t:.6} (λ_eq without wires {:.6}); \
+                 dW/dλ_A {:e} G, dW/dλ_⊥ {:e} G",
+                SwellingLaw::new(&sp1_without_wires()).stretch(r),
+                slope_a / g_ref,
+                slope_t / g_ref
+            );
+            // Rounding ≈ 1.5 ε|W|/d ≈ 1e-5 Pa ≈ 5e-9 G; a wrong stationarity condition gives
+            // O(γ G ε) ≳ 1e-2 G.
+            assert!(slope_a.abs() < 1e-7 * g_ref && slope_t.abs() < 1e-7 * g_ref);
+            // A minimum: every move along and across (and both) raises W.
+            let w0 = w(a, t);
+            for (da, dt) in [(1e-3, 0.0), (0.0, 1e-3), (1e-3, -1e-3), (1e-3, 1e-3)] {
+                assert!(w(a + da, t + dt) > w0 && w(a - da, t - dt) > w0);
+            }
+            // The wires take up less of the contraction than the transverse directions.
+            assert!(e.across_wires < e.volumetric() && e.volumetric() < e.along_wires);
+        }
+    }
+}
+
 #[test]
 fn light_contracts_monotonically() {
     let law = SwellingLaw::new(&Material::sp1());
-    let stretches: Vec<f64> = (0..=1000).map(|k| law.stretch(k as f64 / 1000.0)).collect();
-    assert!(stretches.windows(2).all(|w| w[1] < w[0]));
-    println!("sp1: λ_eq(1) = {:.6}", stretches[1000]);
+    let strains: Vec<_> = (0..=1000)
+        .map(|k| law.log_strains(k as f64 / 1000.0))
+        .collect();
+    assert!(
+        strains.windows(2).all(|w| {
+            w[1].along_wires < w[0].along_wires && w[1].across_wires < w[0].across_wires
+        })
+    );
+    let end = strains[1000];
+    println!(
+        "sp1 at r = 1: λ_A = {:.6}, λ_⊥ = {:.6}",
+        end.along_wires.exp(),
+        end.across_wires.exp()
+    );
 }
 
 #[test]
 fn stiffening_laws() {
-    let sp1 = SwellingLaw::new(&Material::sp1());
+    let sp1 = SwellingLaw::new(&sp1_without_wires());
     let ratio = sp1.shear_modulus_pa(1.0) / sp1.shear_modulus_pa(0.0);
     println!("sp1 Flory–Rehner G(1)/G(0) = {ratio:.6}");
     // DESIGN.md §4: "Flory–Rehner alone gives at most ×1.7" — a value quoted to two

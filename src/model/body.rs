@@ -34,6 +34,11 @@ pub struct Segment {
     pub shear_modulus_pa: f64,
     /// Whether light changes this piece (false for the rigid hub).
     pub photoactive: bool,
+    /// cos² of the angle between the piece's x axis and the nanowires (1: along them),
+    /// which sets the swelling strain along the piece (eq. 4.2, [`FreeSwellingStrains`]).
+    ///
+    /// [`FreeSwellingStrains`]: super::swelling::FreeSwellingStrains
+    pub wire_alignment: f64,
 }
 
 impl Segment {
@@ -433,5 +438,6 @@ fn flexible_segment(
         axial_modulus_pa: uniaxial_modulus_pa(g, material.reinforcement_gamma, wire_angle_rad),
         shear_modulus_pa: g,
         photoactive: true,
+        wire_alignment: c * c,
     }
 }

@@ -4,14 +4,28 @@
 //! a dry-state density U_dry becomes φ₀ U_dry (eq. 1.29), and the current polymer
 //! fraction is φ = φ₀ / J with J = det F measured from the reference state.
 //!
-//! Free-swelling equilibrium at SP fraction r solves (eq. 1.27 with U_photo of eq. 2.7)
+//! **Nanowires** (U_aniso, eq. 4.2, added to the swelling energy as §4.4 writes
+//! U = U_elastic + U_mix + U_photo + U_aniso) resist stretch along the wires A. C is
+//! measured from the dark reference state, in which the wires were set (fig. 4.1A: aligned
+//! during photopolymerization), so that state stays stress-free. Free swelling is then
+//! transversely isotropic, F = diag(λ_A, λ_⊥, λ_⊥), and stationarity of
+//! W = ½G(λ_A² + 2λ_⊥²) + ½γG(λ_A² − 1)² + φ₀(U_mix + U_photo)(J), J = λ_A λ_⊥²
+//! (G = k_B T φ₀^{1/3}/(v_m N_x), the network's reference modulus) gives
 //!
-//! f(φ, r) = φ^{1/3}/N_x + ln(1 − φ) + φ + (χ + α r) φ² = 0.
+//! - ∂W/∂λ_⊥ = 0: the mixing pressure balances G/λ_A, i.e. g(λ_A) = 0 with
+//!   g = ln(1 − φ) + φ + (χ + α r) φ² + φ₀^{1/3}/(N_x λ_A), φ = φ₀/J (eq. 1.27 with
+//!   U_photo of eq. 2.7; for γ = 0, λ_A = λ_⊥ and g = 0 is eq. 1.27 itself);
+//! - ∂W/∂λ_A = 0: λ_⊥² = λ_A² (1 + 2γ(λ_A² − 1)).
 //!
-//! **Single root.** f = φ² g with g(φ) = φ^{−5/3}/N_x + (ln(1 − φ) + φ)/φ² + χ_eff.
-//! The middle term equals −Σ_{k≥2} φ^{k−2}/k, which decreases on (0, 1), and so does
-//! φ^{−5/3}; hence g falls strictly from +∞ (φ → 0) to −∞ (φ → 1) and f has exactly one
-//! root in (0, 1) for every χ_eff, with no condition on χ_eff.
+//! At small strain ε_A = 3ε/(3 + 4γ) and ε_⊥ = 3ε(1 + 2γ)/(3 + 4γ) for the volumetric
+//! strain ε = (ln J)/3: the wires carry the contraction across them, and a limb along the wires
+//! bends less than one across them (fig. 4.2B: the walking legs span wider than the arms).
+//!
+//! **Single root.** J rises strictly with λ_A, so φ falls. At λ_A = 1, g = α r φ₀² ≥ 0.
+//! Below 1, g → −∞ where J → φ₀ (ln(1 − φ)), and ∂g/∂φ = φ(2χ_eff − 1/(1 − φ)) + …
+//! changes sign once, at φ = 1 − 1/(2χ_eff): g first rises as λ_A falls and then falls
+//! monotonically, so it crosses zero exactly once in (0, 1) for α r > 0 (and λ_A = 1 at
+//! r = 0).
 
 use super::material::{Material, StiffeningLaw};
 use nalgebra::Matrix3;
@@ -52,43 +66,132 @@ fn log_one_minus_plus(phi: f64) -> f64 {
     -phi * phi / (2.0 - phi) - 2.0 * series
 }
 
-/// Residual f(φ) of the free-swelling condition (module docs) and its slope ∂f/∂φ.
-fn equilibrium_residual(phi: f64, chi_eff: f64, n_x: f64) -> (f64, f64) {
-    let f = phi.cbrt() / n_x + log_one_minus_plus(phi) + chi_eff * phi * phi;
-    let df = phi.powf(-2.0 / 3.0) / (3.0 * n_x) - phi / (1.0 - phi) + 2.0 * chi_eff * phi;
-    (f, df)
+/// The reinforced free-swelling problem of one gel at one SP fraction (module docs).
+#[derive(Debug, Clone, Copy)]
+struct ReinforcedSwelling {
+    chi_eff: f64,
+    n_x: f64,
+    phi0: f64,
+    gamma: f64,
 }
 
-/// Free-swelling polymer fraction φ ∈ (0, 1) for an effective interaction parameter
-/// χ_eff and N_x monomers between crosslinks (eq. 1.27 with χ → χ_eff), by a Newton
-/// iteration kept inside a shrinking sign bracket (bisection whenever Newton leaves it).
-pub fn free_swelling_polymer_fraction(chi_eff: f64, n_x: f64) -> f64 {
-    // f > 0 near φ = 0 and f < 0 near φ = 1 (module docs), so (0, 1) brackets the root.
-    let (mut lo, mut hi) = (0.0_f64, 1.0_f64);
-    let mut phi = 0.5;
-    for _ in 0..MAX_ROOT_ITERATIONS {
-        let (f, df) = equilibrium_residual(phi, chi_eff, n_x);
-        if f == 0.0 {
-            return phi;
+/// λ_A, λ_⊥² and the residual g with its slopes at one trial λ_A.
+#[derive(Debug, Clone, Copy)]
+struct Trial {
+    /// λ_⊥², dimensionless.
+    across_squared: f64,
+    /// d(λ_⊥²)/dλ_A.
+    across_squared_slope: f64,
+    /// g(λ_A).
+    residual: f64,
+    /// dg/dλ_A.
+    slope: f64,
+    /// Current polymer fraction φ = φ₀/J.
+    phi: f64,
+}
+
+impl ReinforcedSwelling {
+    /// The residual at `along` = λ_A, or `None` where the state is inadmissible
+    /// (λ_⊥² ≤ 0 or J ≤ φ₀: g = −∞ there).
+    fn trial(&self, along: f64) -> Option<Trial> {
+        let u = along;
+        let grow = 1.0 + 2.0 * self.gamma * (u * u - 1.0);
+        let across_squared = u * u * grow;
+        let j = u * across_squared;
+        if across_squared <= 0.0 || j <= self.phi0 {
+            return None;
         }
-        if f > 0.0 {
-            lo = phi;
-        } else {
-            hi = phi;
-        }
-        let newton = phi - f / df;
-        let next = if newton > lo && newton < hi {
-            newton
-        } else {
-            0.5 * (lo + hi)
-        };
-        // Relative step at the level of f64 rounding: the root is resolved.
-        if (next - phi).abs() <= 4.0 * f64::EPSILON * phi {
-            return next;
-        }
-        phi = next;
+        let across_squared_slope = 2.0 * u * grow + 4.0 * self.gamma * u * u * u;
+        let phi = self.phi0 / j;
+        let elastic = self.phi0.cbrt() / self.n_x;
+        let residual = log_one_minus_plus(phi) + self.chi_eff * phi * phi + elastic / u;
+        let dj = across_squared + u * across_squared_slope;
+        let dphi = -phi / j * dj;
+        let dh_dphi = -phi / (1.0 - phi) + 2.0 * self.chi_eff * phi;
+        Some(Trial {
+            across_squared,
+            across_squared_slope,
+            residual,
+            slope: dh_dphi * dphi - elastic / (u * u),
+            phi,
+        })
     }
-    phi
+
+    /// The root λ_A of g, by Newton kept inside a shrinking sign bracket (bisection
+    /// whenever Newton leaves it), with its trial.
+    fn solve(&self) -> (f64, Trial) {
+        let at_one = self.trial(1.0).expect("the reference state is admissible");
+        if at_one.residual == 0.0 {
+            return (1.0, at_one);
+        }
+        // g < 0 (or inadmissible) at lo, g > 0 at hi.
+        let (mut lo, mut hi) = if at_one.residual > 0.0 {
+            (0.0, 1.0)
+        } else {
+            // Swelling (α r < 0): g → 0⁺ as λ_A → ∞, where φ₀^{1/3}/(N_x λ_A) dominates.
+            let mut hi = 2.0;
+            while self.trial(hi).is_some_and(|t| t.residual <= 0.0) {
+                hi *= 2.0;
+            }
+            (1.0, hi)
+        };
+        let mut u = 0.5 * (lo + hi);
+        for _ in 0..MAX_ROOT_ITERATIONS {
+            let next = match self.trial(u) {
+                // Inadmissible: g = −∞, below the root.
+                None => {
+                    lo = u;
+                    0.5 * (lo + hi)
+                }
+                Some(t) if t.residual == 0.0 => break,
+                Some(t) => {
+                    if t.residual > 0.0 {
+                        hi = u;
+                    } else {
+                        lo = u;
+                    }
+                    let newton = u - t.residual / t.slope;
+                    if newton > lo && newton < hi {
+                        newton
+                    } else {
+                        0.5 * (lo + hi)
+                    }
+                }
+            };
+            // Relative step at the level of f64 rounding: the root is resolved.
+            let resolved = (next - u).abs() <= 4.0 * f64::EPSILON * u;
+            u = next;
+            if resolved {
+                break;
+            }
+        }
+        let t = self.trial(u).expect("the root is admissible");
+        (u, t)
+    }
+}
+
+/// Logarithmic free-swelling strains along and across the nanowires relative to the
+/// reference state, dimensionless (negative when the gel contracts).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FreeSwellingStrains {
+    /// ln λ_A, along the wires.
+    pub along_wires: f64,
+    /// ln λ_⊥, across the wires (both transverse directions).
+    pub across_wires: f64,
+}
+
+impl FreeSwellingStrains {
+    /// Normal strain along a direction whose squared cosine to the wires is `alignment`
+    /// (1: along the wires, 0: across them): the log-strain tensor diag(ε_A, ε_⊥, ε_⊥) of
+    /// the wire frame projected on it.
+    pub fn along_direction(&self, alignment: f64) -> f64 {
+        alignment * self.along_wires + (1.0 - alignment) * self.across_wires
+    }
+
+    /// Volumetric strain (ln J)/3, dimensionless.
+    pub fn volumetric(&self) -> f64 {
+        (self.along_wires + 2.0 * self.across_wires) / 3.0
+    }
 }
 
 /// Free-swelling equilibrium and stiffness of one gel as functions of the local SP
@@ -99,42 +202,73 @@ pub struct SwellingLaw {
     alpha: f64,
     n_x: f64,
     phi0: f64,
+    gamma: f64,
     reference_shear_modulus_pa: f64,
     stiffening: StiffeningLaw,
-    /// ln λ_eq at r = i / TABLE_INTERVALS.
-    log_strain: Vec<f64>,
-    /// d ln λ_eq / dr at the same nodes, from implicit differentiation of f(φ, r) = 0.
-    log_strain_slope: Vec<f64>,
+    /// ln λ_A at r = i / TABLE_INTERVALS.
+    along: Vec<f64>,
+    /// d ln λ_A / dr at the same nodes, from implicit differentiation of g(λ_A, r) = 0.
+    along_slope: Vec<f64>,
+    /// ln λ_⊥ at the same nodes.
+    across: Vec<f64>,
+    /// d ln λ_⊥ / dr at the same nodes.
+    across_slope: Vec<f64>,
+}
+
+/// Cubic Hermite interpolation of nodal `values` and r-`slopes` on the uniform r-table.
+fn hermite(values: &[f64], slopes: &[f64], r: f64) -> f64 {
+    let n = TABLE_INTERVALS as f64;
+    let t = r.clamp(0.0, 1.0) * n;
+    let i = (t as usize).min(TABLE_INTERVALS - 1);
+    let u = t - i as f64;
+    let width = 1.0 / n;
+    let u2 = u * u;
+    let u3 = u2 * u;
+    let h00 = 2.0 * u3 - 3.0 * u2 + 1.0;
+    let h10 = u3 - 2.0 * u2 + u;
+    let h01 = -2.0 * u3 + 3.0 * u2;
+    let h11 = u3 - u2;
+    h00 * values[i] + h10 * width * slopes[i] + h01 * values[i + 1] + h11 * width * slopes[i + 1]
 }
 
 impl SwellingLaw {
-    /// Tabulates the free-swelling state of `material` (χ from eq. 2.9).
+    /// Tabulates the free-swelling state of `material` (χ from eq. 2.9, γ of eq. 4.2).
     pub fn new(material: &Material) -> Self {
-        let phi0 = material.reference_polymer_fraction;
-        let n_x = material.segments_between_crosslinks;
-        let alpha = material.photo_interaction_alpha;
-        let chi = chi_from_reference_fraction(phi0, n_x);
-        let (log_strain, log_strain_slope) = (0..=TABLE_INTERVALS)
-            .map(|i| {
-                let r = i as f64 / TABLE_INTERVALS as f64;
-                let chi_eff = chi + alpha * r;
-                let phi = free_swelling_polymer_fraction(chi_eff, n_x);
-                let (_, df_dphi) = equilibrium_residual(phi, chi_eff, n_x);
-                // ∂f/∂r = α φ², so dφ/dr = −α φ² / (∂f/∂φ); ln λ = (ln φ₀ − ln φ)/3.
-                let dphi_dr = -alpha * phi * phi / df_dphi;
-                ((phi0 / phi).ln() / 3.0, -dphi_dr / (3.0 * phi))
-            })
-            .unzip();
-        let reference_shear_modulus_pa = material.dark_shear_modulus_pa();
-        SwellingLaw {
-            chi,
-            alpha,
-            n_x,
-            phi0,
-            reference_shear_modulus_pa,
+        let mut law = SwellingLaw {
+            chi: chi_from_reference_fraction(
+                material.reference_polymer_fraction,
+                material.segments_between_crosslinks,
+            ),
+            alpha: material.photo_interaction_alpha,
+            n_x: material.segments_between_crosslinks,
+            phi0: material.reference_polymer_fraction,
+            gamma: material.reinforcement_gamma,
+            reference_shear_modulus_pa: material.dark_shear_modulus_pa(),
             stiffening: material.stiffening,
-            log_strain,
-            log_strain_slope,
+            along: Vec::with_capacity(TABLE_INTERVALS + 1),
+            along_slope: Vec::with_capacity(TABLE_INTERVALS + 1),
+            across: Vec::with_capacity(TABLE_INTERVALS + 1),
+            across_slope: Vec::with_capacity(TABLE_INTERVALS + 1),
+        };
+        for i in 0..=TABLE_INTERVALS {
+            let (u, t) = law.problem(i as f64 / TABLE_INTERVALS as f64).solve();
+            // ∂g/∂r = α φ², so dλ_A/dr = −α φ² / (dg/dλ_A).
+            let du_dr = -law.alpha * t.phi * t.phi / t.slope;
+            law.along.push(u.ln());
+            law.along_slope.push(du_dr / u);
+            law.across.push(0.5 * t.across_squared.ln());
+            law.across_slope
+                .push(0.5 * t.across_squared_slope / t.across_squared * du_dr);
+        }
+        law
+    }
+
+    fn problem(&self, r: f64) -> ReinforcedSwelling {
+        ReinforcedSwelling {
+            chi_eff: self.chi + self.alpha * r.clamp(0.0, 1.0),
+            n_x: self.n_x,
+            phi0: self.phi0,
+            gamma: self.gamma,
         }
     }
 
@@ -143,41 +277,34 @@ impl SwellingLaw {
         self.chi
     }
 
-    /// Polymer fraction φ(r) solved directly, without the table (reference for checks).
-    pub fn polymer_fraction_direct(&self, r: f64) -> f64 {
-        free_swelling_polymer_fraction(self.chi + self.alpha * r.clamp(0.0, 1.0), self.n_x)
+    /// Free-swelling strains at SP fraction r solved directly, without the table
+    /// (reference for checks).
+    pub fn log_strains_direct(&self, r: f64) -> FreeSwellingStrains {
+        let (u, t) = self.problem(r).solve();
+        FreeSwellingStrains {
+            along_wires: u.ln(),
+            across_wires: 0.5 * t.across_squared.ln(),
+        }
     }
 
-    /// Logarithmic free-swelling strain ln λ_eq(r) relative to the reference state,
-    /// dimensionless (negative for α > 0: SP is hydrophobic and the gel contracts).
-    pub fn log_strain(&self, r: f64) -> f64 {
-        let n = TABLE_INTERVALS as f64;
-        let t = r.clamp(0.0, 1.0) * n;
-        let i = (t as usize).min(TABLE_INTERVALS - 1);
-        let u = t - i as f64;
-        let width = 1.0 / n;
-        // Cubic Hermite basis on [r_i, r_{i+1}].
-        let u2 = u * u;
-        let u3 = u2 * u;
-        let h00 = 2.0 * u3 - 3.0 * u2 + 1.0;
-        let h10 = u3 - 2.0 * u2 + u;
-        let h01 = -2.0 * u3 + 3.0 * u2;
-        let h11 = u3 - u2;
-        h00 * self.log_strain[i]
-            + h10 * width * self.log_strain_slope[i]
-            + h01 * self.log_strain[i + 1]
-            + h11 * width * self.log_strain_slope[i + 1]
+    /// Free-swelling strains along and across the wires at SP fraction r (negative for
+    /// α > 0: SP is hydrophobic and the gel contracts).
+    pub fn log_strains(&self, r: f64) -> FreeSwellingStrains {
+        FreeSwellingStrains {
+            along_wires: hermite(&self.along, &self.along_slope, r),
+            across_wires: hermite(&self.across, &self.across_slope, r),
+        }
     }
 
-    /// Isotropic free-swelling stretch λ_eq(r) = (φ₀/φ(r))^{1/3} relative to the reference
-    /// state, dimensionless (1 at r = 0).
+    /// Volumetric free-swelling stretch J^{1/3} = (φ₀/φ(r))^{1/3} relative to the
+    /// reference state, dimensionless (1 at r = 0; λ_eq itself without wires).
     pub fn stretch(&self, r: f64) -> f64 {
-        self.log_strain(r).exp()
+        self.log_strains(r).volumetric().exp()
     }
 
     /// Free-swelling polymer volume fraction φ(r), dimensionless.
     pub fn polymer_fraction(&self, r: f64) -> f64 {
-        self.phi0 * (-3.0 * self.log_strain(r)).exp()
+        self.phi0 * (-3.0 * self.log_strains(r).volumetric()).exp()
     }
 
     /// Shear modulus of the dark reference state G_ref, Pa: the material's measured value
@@ -187,12 +314,12 @@ impl SwellingLaw {
     }
 
     /// Shear modulus of the gel free-swollen at SP fraction r, Pa.
-    /// Flory–Rehner: G_ref (φ(r)/φ₀)^{1/3} = G_ref / λ_eq(r) (eq. 1.25 per current volume);
+    /// Flory–Rehner: G_ref (φ(r)/φ₀)^{1/3} = G_ref / J^{1/3} (eq. 1.25 per current volume);
     /// empirical: G_ref (1 + (ratio − 1) r).
     pub fn shear_modulus_pa(&self, r: f64) -> f64 {
         match self.stiffening {
             StiffeningLaw::FloryRehner => {
-                self.reference_shear_modulus_pa * (-self.log_strain(r)).exp()
+                self.reference_shear_modulus_pa * (-self.log_strains(r).volumetric()).exp()
             }
             StiffeningLaw::Empirical { lit_to_dark_ratio } => {
                 self.reference_shear_modulus_pa
@@ -205,8 +332,9 @@ impl SwellingLaw {
 /// Free energy per reference volume, Pa, for a deformation gradient `f` measured from the
 /// dark free-swollen reference state, interaction parameter `chi` and SP fraction `r`:
 /// elastic eq. 1.30 (with Σλᵢ² = tr FᵀF), mixing eq. 1.31 and photo φ₀ U_photo (eq. 2.7),
-/// all with the current polymer fraction φ = φ₀ / det F. Returns +∞ when det F ≤ φ₀
-/// (φ ≥ 1: more polymer than volume, inadmissible).
+/// all with the current polymer fraction φ = φ₀ / det F, plus the nanowires' U_aniso
+/// (eq. 4.2) with the wires along x and the network's reference modulus (module docs).
+/// Returns +∞ when det F ≤ φ₀ (φ ≥ 1: more polymer than volume, inadmissible).
 pub fn reference_energy_density_f_pa(
     material: &Material,
     chi: f64,
@@ -224,7 +352,14 @@ pub fn reference_energy_density_f_pa(
     let mixing = material.mixing_modulus_pa()
         * ((1.0 - phi) / phi * (-phi).ln_1p()
             + (chi + material.photo_interaction_alpha * r) * (1.0 - phi));
-    phi0 * (elastic + mixing)
+    let wire_stretch = (f.transpose() * f)[(0, 0)] - 1.0;
+    let wires = 0.5
+        * material.reinforcement_gamma
+        * material.dry_network_modulus_pa()
+        * phi0.cbrt()
+        * wire_stretch
+        * wire_stretch;
+    phi0 * (elastic + mixing) + wires
 }
 
 /// [`reference_energy_density_f_pa`] for principal stretches λ₁, λ₂, λ₃ (F = diag λ), Pa.
@@ -250,49 +385,95 @@ mod tests {
             // Midpoints and irrational offsets: where the Hermite error is largest.
             for k in 0..1000 {
                 let r = ((k as f64 + 0.5) * std::f64::consts::FRAC_1_SQRT_2 / 1000.0).fract();
-                let direct = (law.phi0 / law.polymer_fraction_direct(r)).cbrt();
-                worst = worst.max((law.stretch(r) / direct - 1.0).abs());
+                let (table, direct) = (law.log_strains(r), law.log_strains_direct(r));
+                worst = worst
+                    .max((table.along_wires - direct.along_wires).abs())
+                    .max((table.across_wires - direct.across_wires).abs());
             }
-            // Required accuracy of λ (the table attains ≈ 7e-12: h⁴ error with h = 1/512).
-            println!("{}: worst relative λ error {worst:e}", material.name);
-            assert!(
-                worst <= 1e-10,
-                "{}: relative λ error {worst:e}",
-                material.name
-            );
+            // Required accuracy of ln λ (h⁴ error with h = 1/512).
+            println!("{}: worst ln λ error {worst:e}", material.name);
+            assert!(worst <= 1e-10, "{}: ln λ error {worst:e}", material.name);
         }
     }
 
+    /// The problem of sp1 at SP fraction `r` with reinforcement `gamma`.
+    fn sp1_problem(r: f64, gamma: f64) -> ReinforcedSwelling {
+        let m = Material {
+            reinforcement_gamma: gamma,
+            ..Material::sp1()
+        };
+        SwellingLaw::new(&m).problem(r)
+    }
+
     #[test]
-    fn equilibrium_has_single_sign_change() {
-        // Sign scan of f(φ) on a log-spaced grid of (0, 1) for the extremes of χ_eff.
-        let m = Material::sp1();
-        let chi = chi_from_reference_fraction(m.reference_polymer_fraction, 25_000.0);
-        for chi_eff in [chi, chi + m.photo_interaction_alpha, 0.0, 2.0] {
-            let mut changes = 0;
-            let mut last = None;
-            for k in 1..20_000 {
-                let phi = 10f64.powf(-12.0 * (1.0 - k as f64 / 20_000.0)) * (1.0 - 1e-9);
-                let positive = equilibrium_residual(phi, chi_eff, 25_000.0).0 > 0.0;
-                if last.is_some_and(|l| l != positive) {
-                    changes += 1;
+    fn residual_has_single_sign_change() {
+        // Sign scan of g(λ_A) on (0, 1] for the extremes of r and γ (module docs).
+        for gamma in [0.0, 0.5, 1.0, 4.0] {
+            for r in [0.01, 0.5, 1.0] {
+                let p = sp1_problem(r, gamma);
+                let mut changes = 0;
+                let mut last = None;
+                for k in 1..=20_000 {
+                    let u = k as f64 / 20_000.0;
+                    let positive = p.trial(u).is_some_and(|t| t.residual > 0.0);
+                    if last.is_some_and(|l| l != positive) {
+                        changes += 1;
+                    }
+                    last = Some(positive);
                 }
-                last = Some(positive);
+                assert_eq!(changes, 1, "γ {gamma}, r {r}");
             }
-            assert_eq!(changes, 1, "χ_eff = {chi_eff}");
         }
     }
 
     #[test]
-    fn solver_returns_a_root() {
-        for chi_eff in [0.0, 0.5, 0.511_423, 0.6039, 1.5] {
-            let phi = free_swelling_polymer_fraction(chi_eff, 25_000.0);
-            let (f, df) = equilibrium_residual(phi, chi_eff, 25_000.0);
-            // Newton-step size |f/f'| relative to φ at rounding level.
-            assert!(
-                (f / df).abs() <= 1e-13 * phi,
-                "χ_eff {chi_eff}: φ {phi}, f {f:e}"
-            );
+    fn solver_returns_the_root() {
+        for gamma in [0.0, 1.0, 4.0] {
+            for r in [0.0, 0.3, 1.0] {
+                let p = sp1_problem(r, gamma);
+                let (u, t) = p.solve();
+                // Newton-step size |g/g'| relative to λ_A at rounding level.
+                assert!(
+                    (t.residual / t.slope).abs() <= 1e-12 * u,
+                    "γ {gamma}, r {r}: λ_A {u}, g {:e}",
+                    t.residual
+                );
+            }
         }
+    }
+
+    #[test]
+    fn without_wires_the_root_solves_eq_1_27() {
+        // γ = 0: λ_A = λ_⊥ and φ solves f(φ) = φ^{1/3}/N_x + ln(1 − φ) + φ + χ_eff φ² = 0.
+        for r in [0.1, 0.5, 1.0] {
+            let p = sp1_problem(r, 0.0);
+            let (u, t) = p.solve();
+            assert!((t.across_squared.sqrt() / u - 1.0).abs() < 1e-15);
+            let phi = t.phi;
+            let f = phi.cbrt() / p.n_x + (-phi).ln_1p() + phi + p.chi_eff * phi * phi;
+            // f is a difference of O(φ²) ≈ 1e-2 terms: rounding ≈ 1e-18.
+            assert!(f.abs() < 1e-15, "r {r}: f {f:e}");
+        }
+    }
+
+    #[test]
+    fn small_strain_split_follows_the_reinforcement() {
+        // At small r the strains split as ε_A = 3ε/(3 + 4γ), ε_⊥ = 3ε(1 + 2γ)/(3 + 4γ)
+        // (module docs), with ε the volumetric strain; the error is O(ε) relative.
+        let gamma = 1.0;
+        let m = Material {
+            reinforcement_gamma: gamma,
+            ..Material::sp1()
+        };
+        let e = SwellingLaw::new(&m).log_strains_direct(1e-4);
+        let v = e.volumetric();
+        let along = 3.0 * v / (3.0 + 4.0 * gamma);
+        let across = 3.0 * v * (1.0 + 2.0 * gamma) / (3.0 + 4.0 * gamma);
+        println!(
+            "ε = {v:e}: ε_A {:e} vs {along:e}, ε_⊥ {:e} vs {across:e}",
+            e.along_wires, e.across_wires
+        );
+        assert!(((e.along_wires - along) / along).abs() < 100.0 * v.abs());
+        assert!(((e.across_wires - across) / across).abs() < 100.0 * v.abs());
     }
 }

@@ -2,6 +2,7 @@
 //! equilibrium per layer, and the rest shape relaxing toward its eigenstrain (DESIGN §4.1–4.3).
 //! Runs at its own step, much longer than the mechanics step.
 
+use crate::model::body::Segment;
 use crate::model::eigenstrain::{RestShapeState, section_eigenstrain};
 use crate::model::integrator::Configuration;
 use crate::model::layers::LayerGrid;
@@ -20,6 +21,8 @@ pub struct Chemistry {
     material: Material,
     /// Column of each segment (`None` for the rigid hub).
     columns: Vec<Option<PhotoColumn>>,
+    /// cos² of each segment's angle to the wires ([`crate::model::body::Segment`]).
+    wire_alignment: Vec<f64>,
     /// Rest shape of each segment.
     rest: Vec<RestShapeState>,
     /// Chemistry step, s.
@@ -57,7 +60,7 @@ impl Chemistry {
     pub fn new(
         material: &Material,
         grid: LayerGrid,
-        photoactive: &[bool],
+        segments: &[Segment],
         dt_s: f64,
         swelling: bool,
     ) -> Self {
@@ -66,11 +69,12 @@ impl Chemistry {
             kinetics: PhotoKinetics::from_material(material),
             swelling: swelling.then(|| SwellingLaw::new(material)),
             material: material.clone(),
-            columns: photoactive
+            columns: segments
                 .iter()
-                .map(|&a| a.then(|| PhotoColumn::new(&grid)))
+                .map(|s| s.photoactive.then(|| PhotoColumn::new(&grid)))
                 .collect(),
-            rest: vec![RestShapeState::flat(); photoactive.len()],
+            wire_alignment: segments.iter().map(|s| s.wire_alignment).collect(),
+            rest: vec![RestShapeState::flat(); segments.len()],
             grid,
             dt_s,
             next_s: 0.0,
@@ -175,7 +179,8 @@ impl Chemistry {
             column.step(&self.grid, &self.kinetics, flux_top, flux_bottom, dt);
             if let Some(law) = &self.swelling {
                 for (k, r) in column.sp().iter().enumerate() {
-                    self.log_strain[k] = law.log_strain(*r);
+                    self.log_strain[k] =
+                        law.log_strains(*r).along_direction(self.wire_alignment[i]);
                     self.modulus[k] = law.shear_modulus_pa(*r);
                 }
                 let target = section_eigenstrain(

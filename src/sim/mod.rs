@@ -135,11 +135,10 @@ impl Simulation {
                 scene.solver.chemistry_layers as usize,
                 scene.solver.first_layer_m,
             );
-            let photoactive: Vec<bool> = body.segments.iter().map(|s| s.photoactive).collect();
             Chemistry::new(
                 &material,
                 grid,
-                &photoactive,
+                &body.segments,
                 scene.solver.chemistry_dt_s,
                 submodels.swelling.active,
             )
