@@ -2,13 +2,15 @@
 # swimmer_flat.yaml (thesis §5.4, fig. 5.4). The light stays on; initial.pre_exposure_s
 # (8 τ_sw) settles the bend before t = 0. Curled toward the light (wings down), the
 # power stroke beats the recovery stroke: it swims up, along its symmetry axis (+z), as
-# in fig. 5.4b. 5 mW/cm² rather than the thesis's 140: with the pa preset, 140 curls the
-# strip into a tube (κ₀ ≈ −1000 1/m) where fig. 5.4a shows a shallow arch. Lit flat from
-# below, the middle bends first and its wings tilt away from the light, so the bend
-# gathers in the middle: the tips end 90 % of the length apart at 5 mW/cm² (96 % at 3,
-# 71 % at 10; at 30 the strip folds, 31 %).
+# in fig. 5.4b. 9 mW/cm² rather than the thesis's 140: with the pa preset, 140 folds the
+# strip (tips 22 % of the length apart) where fig. 5.4a shows a shallow arch. Lit flat
+# from below, the middle bends first and its wings tilt away from the light, so the bend
+# gathers in the middle. The criterion is tips 90 % of the length apart, met to the
+# nearest mW/cm² at 9 (89.7 %; 97 % at 3, 95 % at 5, 88 % at 10, 60 % at 30). The
+# nanowires along the strip resist its contraction (eq. 4.2), hence more light than a
+# strip without them would need.
 name: swimmer lit
-description: "PA swimmer bent by 5 mW/cm² from below, 5 mT along z at 1 Hz"
+description: "PA swimmer bent by 9 mW/cm² from below, 5 mT along z at 1 Hz"
 duration_s: 10
 robot:
   kind: strip
@@ -22,7 +24,7 @@ material:
 lights:
   - name: below
     direction: [0, 0, 1]
-    intensity_mw_per_cm2: 5
+    intensity_mw_per_cm2: 9
 initial:
   pre_exposure_s: 120
 field:

@@ -2,9 +2,10 @@
 # plus a secondary light limited to a spot on the +x wing (centre x = 8.5 mm, radius
 # 6.5 mm: that wing's outer 13 mm, not the other wing). A spot from below stands in for
 # the thesis's side light, which would graze the flat sheet (incident flux ∝ max(0, −n·d)).
-# The lit wing stiffens (pa gel) and, with this preset, also curls more: the light cannot
-# stiffen without bending. The swimmer moves toward the lit, stiffer wing (+x) as in the
-# thesis; here the extra curl contributes too (see tests/swimmer.rs).
+# The lit wing stiffens (pa gel) and also curls more: the light cannot stiffen without
+# bending. Stiffness alone steers toward the stiffer wing (swimmer_stiff_wing.yaml, the
+# thesis's fig. 5.7c); the extra curl steers away from it. With these lights the curl
+# wins and the swimmer drifts toward −x, away from the spot (see tests/swimmer.rs).
 name: swimmer phototaxis
 description: "PA swimmer, 3 mW/cm² from below + 30 mW/cm² spot on the +x wing, 5 mT along z at 1 Hz"
 duration_s: 10

@@ -1,6 +1,9 @@
 # The chapter-4 cross walker walking on a flat floor under water (thesis §4.5, fig. 4.2).
-# SP1 gel, lit from below at 96 mW/cm²: 30 min of pre-exposure curl the limbs down into an
-# arch that stands on its four tips. The legs (and the nanowires) lie along x; the field
+# SP1 gel, lit from below at 96 mW/cm²: 30 min of pre-exposure curl the limbs down. The
+# nanowires along the legs take up little of the contraction (eq. 4.2), so the legs curl
+# about a third as much as the arms (κ₀ ≈ 85 vs 260 1/m, fig. 4.2B)
+# and the cross stands on its arm tips, feet just off the floor, landing on its front
+# and back feet in turn as it rocks (§4.5). The legs (and the nanowires) lie along x; the field
 # rotates at 14.5 mT, 0.7 Hz in the vertical z–x plane, i.e. about the y axis, at 90° to
 # the walking direction as in the thesis (the magnetization and the field share a vertical
 # plane that contains the walking direction). Magnetic torque and net weight rock the arch

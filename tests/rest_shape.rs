@@ -1,6 +1,8 @@
 //! Light-only rest shapes through the whole pipeline (scene → chemistry → swelling →
 //! rod network), and the rest shape of a uniform κ0: a circular arc of radius 1/κ0.
 
+mod common;
+
 use gelsim::model::body::{Attachment, Body, Sheet};
 use gelsim::model::eigenstrain::RestShapeState;
 use gelsim::model::integrator::{
@@ -177,4 +179,42 @@ fn circumcentre_xz(a: Vector3<f64>, b: Vector3<f64>, c: Vector3<f64>) -> (f64, f
         (a2 * (b.z - c.z) + b2 * (c.z - a.z) + c2 * (a.z - b.z)) / d,
         (a2 * (c.x - b.x) + b2 * (a.x - c.x) + c2 * (b.x - a.x)) / d,
     )
+}
+
+/// Thesis fig. 4.2B: with the nanowires along the walking legs, the lit cross bends its
+/// legs less than its arms, so the legs span wider (equal limb lengths here, as in
+/// `walker_shape_lit.yaml`). The wires resist the light's contraction along them (U_aniso,
+/// eq. 4.2, in the swelling energy of §4.4).
+#[test]
+fn nanowires_along_the_legs_make_them_span_wider_than_the_arms() {
+    // Field off and 150 s (5 τ_sw) of pre-exposure: the shape of the light alone.
+    let scene = common::shipped_scene(
+        "walker_shape_lit",
+        &[
+            ("kind: constant\n  vector_t: [0.0145, 0, 0]", "kind: off"),
+            ("lights:", "initial: {pre_exposure_s: 150}\nlights:"),
+        ],
+    );
+    let mut sim = Simulation::from_scene(&scene).unwrap();
+    sim.run_until(0.05, |_| {}).unwrap();
+    let o = sim.observe();
+    let curvature = |name: &str| {
+        o.limbs
+            .iter()
+            .find(|l| l.name == name)
+            .unwrap()
+            .bend_curvature_per_m
+    };
+    let (leg, arm) = (curvature("leg_front"), curvature("arm_left"));
+    let arm_span = o.arm_span_m.unwrap();
+    println!(
+        "κ leg {leg:.1} 1/m, arm {arm:.1} 1/m; span legs {:.3} mm, arms {:.3} mm",
+        1e3 * o.leg_span_m,
+        1e3 * arm_span
+    );
+    // Small-strain split of the contraction at γ = 1: along the wires 3/7, across 9/7 of
+    // the volumetric strain, so the arms curl about 3× as much; a model without the wire
+    // term would curl both alike (ratio 1 up to the limbs' own light).
+    assert!(arm > 2.0 * leg && leg > 0.0, "leg {leg}, arm {arm}");
+    assert!(o.leg_span_m > arm_span);
 }

@@ -303,6 +303,22 @@ impl Body {
         }
     }
 
+    /// Scale the elastic moduli of a strip's second half (root to tip) by `factor`, e.g.
+    /// one stiffer wing of the swimmer (thesis fig. 5.7c). With an odd count the middle
+    /// piece straddles both halves and takes the mean factor.
+    pub fn scale_second_half_moduli(&mut self, factor: f64) {
+        let n = self.segments.len();
+        for (i, seg) in self.segments.iter_mut().enumerate() {
+            let f = match (2 * i + 1).cmp(&n) {
+                std::cmp::Ordering::Less => continue,
+                std::cmp::Ordering::Equal => 0.5 * (1.0 + factor),
+                std::cmp::Ordering::Greater => factor,
+            };
+            seg.axial_modulus_pa *= f;
+            seg.shear_modulus_pa *= f;
+        }
+    }
+
     /// The chapter-4 cross walker: a rigid square-ish hub with two walking legs along ±x
     /// and two side arms along ±y, each limb `segments_per_limb` pieces.
     pub fn walker(material: &Material, sheet: Sheet, geometry: &WalkerGeometry) -> Body {

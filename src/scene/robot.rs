@@ -15,6 +15,8 @@ const WIRE_ANGLE_DEG: Range = Range::symmetric(90.0, "deg");
 const POSITION_M: Range = Range::symmetric(1e3, "m");
 /// Heading about world z, degrees.
 const HEADING_DEG: Range = Range::symmetric(360.0, "deg");
+/// Moduli of a strip's second half relative to the material's.
+const HALF_MODULUS_FACTOR: Range = Range::open_closed(0.0, 100.0, "");
 
 /// The robot body, chosen by `kind`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -47,12 +49,25 @@ pub struct Strip {
     /// Direction of the magnetization along the wires; default uniform.
     #[serde(default)]
     pub magnetization: Magnetization,
+    /// Elastic moduli of the second half (the +x wing of a free strip at heading 0)
+    /// relative to the material's, (0, 100]; default 1. Thesis fig. 5.7c models a swimmer
+    /// with one wing 4× stiffer (G′ 6 vs 1.5).
+    #[serde(default = "one", skip_serializing_if = "is_one")]
+    pub second_half_modulus_factor: f64,
     /// World position of the root (clamped) or centre (free), m, each |x| <= 1e3; default 0.
     #[serde(default)]
     pub position_m: [f64; 3],
     /// Rotation of the long axis about world z from +x, degrees, [-360, 360]; default 0.
     #[serde(default)]
     pub heading_deg: f64,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+fn is_one(x: &f64) -> bool {
+    *x == 1.0
 }
 
 /// How a strip's nanowires are magnetized.
@@ -160,6 +175,11 @@ impl Robot {
                 }
                 let thickness_ok = c.range("thickness_m", s.thickness_m, THICKNESS_M);
                 c.count("segments", s.segments, 1, 2000);
+                c.range(
+                    "second_half_modulus_factor",
+                    s.second_half_modulus_factor,
+                    HALF_MODULUS_FACTOR,
+                );
                 place(c, s.wire_angle_deg, &s.position_m, s.heading_deg);
                 thickness_ok
             }

@@ -32,6 +32,7 @@ pub fn body(robot: &Robot, material: &Material) -> Body {
             if s.magnetization == Magnetization::Mirrored {
                 body.mirror_strip_magnetization();
             }
+            body.scale_second_half_moduli(s.second_half_modulus_factor);
             body
         }
         Robot::Walker(w) => Body::walker(
