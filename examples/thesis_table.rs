@@ -214,8 +214,15 @@ fn main() {
             })
             .collect();
         let turns = s.spawn(steering_turns);
-        let swim = s
-            .spawn(|| ["swimmer_flat", "swimmer_lit", "swimmer_phototaxis"].map(swimmer_per_cycle));
+        let swim = s.spawn(|| {
+            [
+                "swimmer_flat",
+                "swimmer_lit",
+                "swimmer_stiff_wing",
+                "swimmer_phototaxis",
+            ]
+            .map(swimmer_per_cycle)
+        });
         (
             dark.join().unwrap(),
             inclines
@@ -266,7 +273,7 @@ fn main() {
             .collect::<Vec<_>>()
             .join(", ")
     );
-    let [flat, lit, taxis] = swim;
+    let [flat, lit, stiff, taxis] = swim;
     println!(
         "| flat swimmer, dark (`swimmer_flat`) | x {:+.1e}, z {:+.1e} body lengths per cycle | no net displacement (fig. 5.3b) |",
         flat.0, flat.1
@@ -276,7 +283,11 @@ fn main() {
         lit.0, lit.1
     );
     println!(
-        "| swimmer with one wing lit (`swimmer_phototaxis`) | x {:+.1e}, z {:+.1e} body lengths per cycle | toward the stiffer (lit, +x) wing (fig. 5.7c) |",
+        "| flat swimmer, +x wing 4× stiffer (`swimmer_stiff_wing`) | x {:+.1e}, z {:+.1e} body lengths per cycle | toward the stiffer wing (fig. 5.7c–d, stiffness alone) |",
+        stiff.0, stiff.1
+    );
+    println!(
+        "| swimmer with a light spot on the +x wing (`swimmer_phototaxis`) | x {:+.1e}, z {:+.1e} body lengths per cycle | toward the lit, stiffer wing (fig. 5.7b) |",
         taxis.0, taxis.1
     );
     print_magnetization_map();

@@ -1,5 +1,7 @@
 # A free SP1 strip in vacuum (no gravity), lit from above at 96 mW/cm²: it curls toward
-# the light as the lit face bleaches and contracts (thesis ch. 2.3, eq. 2.1–2.9).
+# the light as the lit face bleaches and contracts (thesis ch. 2.3, eq. 2.1–2.9). The
+# chapter-2 gel has no nanowires: reinforcement_gamma 0 (the sp1 preset carries the
+# chapter-4 wires, which would resist the contraction along the strip, eq. 4.2).
 name: strip lit from above
 description: "30 x 5 x 0.5 mm SP1 strip, 96 mW/cm² from above, 10 min"
 duration_s: 600
@@ -11,6 +13,7 @@ robot:
   segments: 30
 material:
   preset: sp1
+  reinforcement_gamma: 0
 lights:
   - name: top
     direction: [0, 0, -1]

@@ -125,6 +125,7 @@ fn every_shipped_scene_runs_with_the_submodels_it_needs() {
         ("swimmer_flat", false, true, true, false),
         ("swimmer_lit", true, true, true, false),
         ("swimmer_phototaxis", true, true, true, false),
+        ("swimmer_stiff_wing", false, true, true, false),
     ];
     let mut shipped: Vec<String> = std::fs::read_dir("launch_configs")
         .unwrap()

@@ -1,4 +1,4 @@
-//! Steady rest curvature along the wires of a 0.5 mm sp1 sheet lit from the top is not monotonic in
+//! Steady rest curvature of a 0.5 mm sp1 sheet lit from the top is not monotonic in
 //! intensity (DESIGN.md §4.3): it peaks when the bleached front is inside the sheet and
 //! collapses when the sheet bleaches through (4800 mW/cm²).
 
@@ -28,7 +28,11 @@ fn half_bleached_depth(grid: &LayerGrid, sp: &[f64]) -> f64 {
 
 #[test]
 fn curvature_rises_then_falls_with_intensity() {
-    let m = Material::sp1();
+    // The chapter-2 gel: sp1 without the chapter-4 nanowires, so free swelling is isotropic.
+    let m = Material {
+        reinforcement_gamma: 0.0,
+        ..Material::sp1()
+    };
     let k = PhotoKinetics::from_material(&m);
     let law = SwellingLaw::new(&m);
     let ell = 1.0 / k.attenuation_per_m();
@@ -42,7 +46,7 @@ fn curvature_rises_then_falls_with_intensity() {
         let strain: Vec<f64> = column
             .sp()
             .iter()
-            .map(|&r| law.log_strains(r).along_wires)
+            .map(|&r| law.log_strains(r).volumetric())
             .collect();
         let modulus: Vec<f64> = column
             .sp()
