@@ -137,8 +137,9 @@ fn waypoint_controller_walks_the_example_course() {
         .map(|w| distance(w[0], w[1]))
         .sum();
     let mut settings = WaypointSettings::walker();
-    // Twice the time of walking the polyline at the 16 mT speed (75 µm/s, README table):
-    // a walker that wanders or tumbles runs out of time.
+    // A budget of twice the time of walking the polyline at 75 µm/s (117 s; the 16 mT
+    // speed before session 6, now 0.65 mm/s, so the turns take most of the ≈ 34 s the
+    // course now needs): a walker that wanders or tumbles runs out of time.
     settings.time_limit_s = 2.0 * length_m / 75e-6;
     let mut sim = walker();
     let report = follow(&mut sim, &course, &settings, |_| {}).unwrap();
