@@ -227,10 +227,11 @@ fn light_off_flattens_the_walker_and_stops_it() {
 }
 
 /// The SP2 gel bleaches through under continued light (thesis fig. 4.4 B–D): the rest
-/// curvature of its legs peaks and then falls as the hydrophobicity gradient disappears.
-/// The gait that goes with it is NOT the thesis's: at the peak (κ ≈ 1000 1/m) the legs
-/// over-curl and it barely walks, and the flattened, contracted cross of 1800 s still
-/// rocks forward. The speeds are printed for the README.
+/// curvature of its legs peaks and then falls as the hydrophobicity gradient disappears,
+/// and the walker gradually loses its walking ability: it walks at the peak and slower
+/// once flattened. (The thesis's SP2 walker all but stops; this one, whose arms stay more
+/// curled than its legs, still rocks forward at 1800 s. The speeds are printed for the
+/// README.)
 #[test]
 fn sp2_walker_flattens_under_continued_light() {
     let after = |exposure_s: f64| {
@@ -250,13 +251,24 @@ fn sp2_walker_flattens_under_continued_light() {
     let (peak, late) = (curvature(&after(600.0)), curvature(&after(1800.0)));
     eprintln!("SP2 leg rest curvature: {peak:.0} 1/m at 600 s, {late:.0} 1/m at 1800 s");
     assert!(late < 0.25 * peak, "flattens: {late} vs {peak}");
-    for exposure in [600.0, 1800.0] {
+    let [early, flattened] = [600.0, 1800.0].map(|exposure| {
         let v = run(&after(exposure), 30.0).speed_x(SETTLE_S);
         eprintln!(
             "SP2 walker after {exposure} s of light: {:.2} µm/s",
             1e6 * v
         );
-    }
+        v
+    });
+    // It walks at the peak (at least the 0.5 mm in 20 s the lit SP1 test asks for) and
+    // loses speed as it flattens.
+    assert!(
+        early * (30.0 - SETTLE_S) > 0.5e-3,
+        "walks at the peak: {early} m/s"
+    );
+    assert!(
+        flattened < early,
+        "slows as it flattens: {flattened} vs {early} m/s"
+    );
 }
 
 /// The steering program turns the walker counter-clockwise in each of its three
