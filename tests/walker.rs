@@ -127,8 +127,8 @@ fn lit_walker_walks_forward_with_span_at_field_frequency() {
     assert!(at_f > 5.0 * floor, "span oscillates at the field frequency");
 }
 
-/// Mean speed rises with the field over 11.5–16 mT and is highest at 0.7 Hz (thesis
-/// fig. 4.2F), and reversing the turning sense reverses the walk.
+/// Mean speed rises with the field over 11.5–16 mT and with the frequency over 0.3–0.7 Hz
+/// (thesis fig. 4.2F), and reversing the turning sense reverses the walk.
 #[test]
 fn speed_follows_frequency_field_and_sense() {
     let speed = |amplitude: &str, frequency: &str, sense: &str| {
@@ -153,6 +153,11 @@ fn speed_follows_frequency_field_and_sense() {
         f[2],
         speed("amplitude_t: 0.016", "frequency_hz: 0.7", ccw),
     ];
+    let f_16 = [
+        speed("amplitude_t: 0.016", "frequency_hz: 0.3", ccw),
+        speed("amplitude_t: 0.016", "frequency_hz: 0.5", ccw),
+        b[2],
+    ];
     let reversed = speed(
         "amplitude_t: 0.016",
         "frequency_hz: 0.7",
@@ -166,10 +171,18 @@ fn speed_follows_frequency_field_and_sense() {
         "speed vs B (11.5, 14.5, 16 mT) at 0.7 Hz: {:.2?} µm/s",
         b.map(|v| 1e6 * v)
     );
+    eprintln!(
+        "speed vs f (0.3, 0.5, 0.7 Hz) at 16 mT: {:.2?} µm/s",
+        f_16.map(|v| 1e6 * v)
+    );
     eprintln!("reversed sense at 16 mT: {:.2} µm/s", 1e6 * reversed);
-    // Thesis fig. 4.2F: speed rises over 0.3–0.7 Hz. Here the gait only engages near
-    // 0.7 Hz (0.3 and 0.5 Hz both shuffle at a few µm/s, in either order), so what is
-    // asserted is that 0.7 Hz beats both.
+    // Thesis fig. 4.2F: speed rises over 0.3–0.7 Hz. At 16 mT it does so step by step; at
+    // 14.5 mT the gait only engages at 0.7 Hz (0.3 and 0.5 Hz shuffle at a few µm/s), so
+    // there what is asserted is that 0.7 Hz beats both.
+    assert!(
+        f_16[0] < f_16[1] && f_16[1] < f_16[2],
+        "speed rises with frequency at 16 mT: {f_16:?}"
+    );
     assert!(f[2] > f[0].max(f[1]), "fastest at 0.7 Hz: {f:?}");
     assert!(b[0] < b[1] && b[1] < b[2], "speed rises with field: {b:?}");
     // Mirror symmetry x → −x maps the cw gait onto the ccw one. The two runs differ only
