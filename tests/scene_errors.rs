@@ -363,6 +363,22 @@ fn first_layer_not_thinner_than_the_sheet() {
 }
 
 #[test]
+fn material_overrides_have_upper_bounds() {
+    let msg = error(&edit(
+        "preset: sp1",
+        "preset: sp1\n  reinforcement_gamma: 1e6\n  damping_time_s: 1e9",
+    ));
+    assert_mentions(
+        &msg,
+        &[
+            "2 problems",
+            "material.reinforcement_gamma = 1e6: must be in [0, 10000]",
+            "material.damping_time_s = 1e9: must be in [0, 1000] s",
+        ],
+    );
+}
+
+#[test]
 fn unknown_integrator_lists_the_integrators() {
     let msg = error(&edit(
         "chemistry_dt_s: 0.1",

@@ -11,28 +11,31 @@ use crate::model::material::{Material, PRESET_NAMES};
 pub struct MaterialSpec {
     /// Preset name, one of [`PRESET_NAMES`].
     pub preset: String,
-    /// Dark reference shear modulus G_ref, Pa, > 0.
+    /// Dark reference shear modulus G_ref, Pa, (0, 1e9] (gels are kPa; 1 GPa is a glassy
+    /// polymer, past any gel).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub shear_modulus_pa: Option<f64>,
-    /// Swelling relaxation time τ_sw, s, > 0.
+    /// Swelling relaxation time τ_sw, s, (0, 1e6] (≈ 12 days; the chapter-4 gel takes
+    /// minutes).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub swelling_time_s: Option<f64>,
-    /// Nanowire reinforcement γ (eq. 4.2), dimensionless, >= 0.
+    /// Nanowire reinforcement γ (eq. 4.2), dimensionless, [0, 1e4] (E along the wires
+    /// up to ≈ 4e4 G; the stability suite runs 100).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub reinforcement_gamma: Option<f64>,
     /// Remanent magnetization along the wires, A/m, |M| <= 1e6 (sign flips it).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub magnetization_a_per_m: Option<f64>,
-    /// Density of the swollen gel, kg/m³, > 0.
+    /// Density of the swollen gel, kg/m³, (0, 2e4] (the bound of the medium's density).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub density_kg_per_m3: Option<f64>,
-    /// Kelvin–Voigt damping time η/G, s, >= 0.
+    /// Kelvin–Voigt damping time η/G, s, [0, 1e3] (the gels are near 0.016 s).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub damping_time_s: Option<f64>,
     /// Quantum yield Ψ of MCH⁺ → SP, (0, 1].
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub quantum_yield: Option<f64>,
-    /// Dark back-reaction rate k_D, 1/s, >= 0.
+    /// Dark back-reaction rate k_D, 1/s, [0, 1e6].
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub dark_rate_per_s: Option<f64>,
 }
@@ -44,17 +47,17 @@ impl MaterialSpec {
             (
                 "shear_modulus_pa",
                 self.shear_modulus_pa,
-                Range::positive("Pa"),
+                Range::open_closed(0.0, 1e9, "Pa"),
             ),
             (
                 "swelling_time_s",
                 self.swelling_time_s,
-                Range::positive("s"),
+                Range::open_closed(0.0, 1e6, "s"),
             ),
             (
                 "reinforcement_gamma",
                 self.reinforcement_gamma,
-                Range::non_negative(""),
+                Range::closed(0.0, 1e4, ""),
             ),
             (
                 "magnetization_a_per_m",
@@ -64,12 +67,12 @@ impl MaterialSpec {
             (
                 "density_kg_per_m3",
                 self.density_kg_per_m3,
-                Range::positive("kg/m³"),
+                Range::open_closed(0.0, 2e4, "kg/m³"),
             ),
             (
                 "damping_time_s",
                 self.damping_time_s,
-                Range::non_negative("s"),
+                Range::closed(0.0, 1e3, "s"),
             ),
             (
                 "quantum_yield",
@@ -79,7 +82,7 @@ impl MaterialSpec {
             (
                 "dark_rate_per_s",
                 self.dark_rate_per_s,
-                Range::non_negative("1/s"),
+                Range::closed(0.0, 1e6, "1/s"),
             ),
         ]
     }

@@ -56,11 +56,6 @@ impl Range {
         Self::new(Bound::Open(0.0), Bound::Unbounded, unit)
     }
 
-    /// `>= 0`
-    pub(crate) const fn non_negative(unit: &'static str) -> Self {
-        Self::new(Bound::Closed(0.0), Bound::Unbounded, unit)
-    }
-
     /// `[-m, m]`, for coordinates and signed quantities.
     pub(crate) const fn symmetric(m: f64, unit: &'static str) -> Self {
         Self::closed(-m, m, unit)
