@@ -11,8 +11,10 @@ use crate::model::material::{Material, PRESET_NAMES};
 pub struct MaterialSpec {
     /// Preset name, one of [`PRESET_NAMES`].
     pub preset: String,
-    /// Dark reference shear modulus G_ref, Pa, (0, 1e9] (gels are kPa; 1 GPa is a glassy
-    /// polymer, past any gel).
+    /// Dark reference shear modulus G_ref, Pa, > 0. Bounded only below: an absurd G
+    /// overflows the first step, and the divergence guard stops the run there naming the
+    /// quantity (tests/divergence_guard.rs uses 1e308 as its trigger; nothing within the
+    /// other ranges blows up).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub shear_modulus_pa: Option<f64>,
     /// Swelling relaxation time τ_sw, s, (0, 1e6] (≈ 12 days; the chapter-4 gel takes
@@ -47,7 +49,7 @@ impl MaterialSpec {
             (
                 "shear_modulus_pa",
                 self.shear_modulus_pa,
-                Range::open_closed(0.0, 1e9, "Pa"),
+                Range::positive("Pa"),
             ),
             (
                 "swelling_time_s",
