@@ -18,8 +18,9 @@
 //! - ∂W/∂λ_A = 0: λ_⊥² = λ_A² (1 + 2γ(λ_A² − 1)).
 //!
 //! At small strain ε_A = 3ε/(3 + 4γ) and ε_⊥ = 3ε(1 + 2γ)/(3 + 4γ) for the volumetric
-//! strain ε = (ln J)/3: the wires carry the contraction across them, and a limb along the wires
-//! bends less than one across them (fig. 4.2B: the walking legs span wider than the arms).
+//! strain ε = (ln J)/3: the contraction shifts from along the wires to across them, so a
+//! limb along the wires bends less than one across them (fig. 4.2B: the walking legs span
+//! wider than the arms).
 //!
 //! **Single root.** J rises strictly with λ_A, so φ falls. At λ_A = 1, g = α r φ₀² ≥ 0.
 //! Below 1, g → −∞ where J → φ₀ (ln(1 − φ)), and ∂g/∂φ = φ(2χ_eff − 1/(1 − φ)) + …
@@ -30,9 +31,9 @@
 use super::material::{Material, StiffeningLaw};
 use nalgebra::Matrix3;
 
-/// Number of equal r-intervals of the Hermite table. The error falls as h⁴ and peaks near
-/// r = 0.05 (1.1e-10 in ln λ for sp1 with 256 intervals); 512 gives ≈ 7e-12, inside the
-/// 1e-10 budget (checked in the tests against direct solves).
+/// Number of equal r-intervals of the Hermite table. The error falls as h⁴; 512 gives
+/// ≈ 9e-12 in ln λ_A and ln λ_⊥ for the shipped gels, inside the 1e-10 budget (checked in
+/// the tests against direct solves).
 const TABLE_INTERVALS: usize = 512;
 
 /// Iteration cap of the safeguarded Newton solve; bisection alone needs 53 steps.
@@ -126,9 +127,12 @@ impl ReinforcedSwelling {
         }
         // g < 0 (or inadmissible) at lo, g > 0 at hi.
         let (mut lo, mut hi) = if at_one.residual > 0.0 {
+            // Light contracts the gel (α r > 0, g(1) = α r φ₀²): the root is below 1.
             (0.0, 1.0)
         } else {
-            // Swelling (α r < 0): g → 0⁺ as λ_A → ∞, where φ₀^{1/3}/(N_x λ_A) dominates.
+            // g(1) < 0: at r = 0 by rounding (g(1) = 0 up to ≈ 1e-19, and the root is 1 to
+            // the last bits), or a gel that light swells (α r < 0). g → 0⁺ as λ_A → ∞,
+            // where φ₀^{1/3}/(N_x λ_A) dominates.
             let mut hi = 2.0;
             while self.trial(hi).is_some_and(|t| t.residual <= 0.0) {
                 hi *= 2.0;
