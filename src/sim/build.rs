@@ -177,7 +177,6 @@ pub fn obstacles(env: &Environment) -> Vec<Obstacle> {
     floor.chain(boxes).collect()
 }
 
-/// Runtime light source of a scene light.
 /// The mechanics step's time discretisation; `contact`: the scene has solids to touch.
 pub fn scheme(integrator: Integrator, contact: bool) -> Scheme {
     match integrator {
@@ -187,6 +186,7 @@ pub fn scheme(integrator: Integrator, contact: bool) -> Scheme {
     }
 }
 
+/// Runtime light source of a scene light.
 pub fn light_source(light: &Light) -> LightSource {
     LightSource {
         name: light.name.clone(),
