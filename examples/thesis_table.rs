@@ -149,6 +149,19 @@ const INCLINE_RUNS: [(&str, f64); 4] = [
     ("walker_incline_down", 300.0),
 ];
 
+/// Light exposures of the SP2 walker's rows, s: its bend peaks at ≈ 450 s, its legs are
+/// flat again by ≈ 1800 s and its arms by ≈ 3000 s.
+const SP2_EXPOSURES_S: [f64; 6] = [300.0, 600.0, 1200.0, 1800.0, 2400.0, 3000.0];
+
+/// The SP2 walker after `exposure_s` of its light (scene lit from t = 0).
+fn sp2_after(exposure_s: f64) -> Scene {
+    let edit = (
+        "duration_s: 3600",
+        format!("duration_s: 3600\ninitial: {{pre_exposure_s: {exposure_s}}}"),
+    );
+    scene("walker_sp2_transient", &[edit])
+}
+
 /// Walker magnetizations of the second table, A/m: the preset's and two above it.
 const MAGNETIZATIONS_A_PER_M: [f64; 3] = [30.0, 40.0, 50.0];
 
@@ -199,8 +212,12 @@ fn main() {
             .collect();
         jobs.into_iter().map(|j| j.join().unwrap()).collect()
     });
-    let (dark, inclines, turns, swim) = thread::scope(|s| {
+    let (dark, inclines, sp2, turns, swim) = thread::scope(|s| {
         let dark = s.spawn(|| walker_velocity(&scene("walker_floor_dark", &[])));
+        let sp2: Vec<_> = SP2_EXPOSURES_S
+            .iter()
+            .map(|t| s.spawn(move || walker_velocity(&sp2_after(*t))))
+            .collect();
         let inclines: Vec<_> = INCLINE_RUNS
             .iter()
             .map(|(name, i)| {
@@ -227,6 +244,9 @@ fn main() {
             dark.join().unwrap(),
             inclines
                 .into_iter()
+                .map(|j| j.join().unwrap())
+                .collect::<Vec<_>>(),
+            sp2.into_iter()
                 .map(|j| j.join().unwrap())
                 .collect::<Vec<_>>(),
             turns.join().unwrap(),
@@ -263,6 +283,12 @@ fn main() {
         println!(
             "| lit walker {way} a 9° incline, pre-exposed at {i} mW/cm² (`{name}`) | {} mm/s along the slope | {thesis} (fig. 4.6B) |",
             mm_s(along_slope(v))
+        );
+    }
+    for (t, v) in SP2_EXPOSURES_S.iter().zip(&sp2) {
+        println!(
+            "| SP2 walker after {t} s of 23.5 mW/cm² (`walker_sp2_transient`) | {} mm/s | walks, then gradually loses its walking ability under continued light (fig. 4.4D) |",
+            mm_s(v[0])
         );
     }
     println!(

@@ -1,10 +1,13 @@
 # The transient SP2 walker of thesis §4.6 (fig. 4.4 B–D): starts flat and dark, lit from
 # below at 23.5 mW/cm² from t = 0. It bends and walks while the bleaching front is shallow,
 # then light bleaches through the sheet, the gradient disappears, it flattens and loses its
-# gait under continued light. 30 minutes of sim time.
+# gait under continued light. The legs are flat again by ≈ 1800 s; the arms, whose wires
+# lie across them and which so curl ≈ 3.7× more (eq. 4.2), turn their outer pieces away
+# from the light, bleach last and keep a slowing gait until ≈ 2700 s. 60 minutes of sim
+# time.
 name: transient SP2 walker
 description: "SP2 cross walker in water under 23.5 mW/cm^2 from below: bends, walks, flattens"
-duration_s: 1800
+duration_s: 3600
 robot:
   kind: walker
   hub_length_m: 0.0025

@@ -95,20 +95,12 @@ fn flat_walker_makes_no_net_progress() {
 }
 
 /// The lit arch walks along +x, and its leg span breathes at the field frequency (plus a
-/// 2f part from landing on front and back feet in turn). At 16 mT: at the scene's 14.5 mT
-/// the gait only shuffles at a few µm/s (see the speed test), too close to zero to test
-/// a direction on.
+/// 2f part from landing on front and back feet in turn), on the scene as shipped.
 #[test]
 fn lit_walker_walks_forward_with_span_at_field_frequency() {
-    let r = run(
-        &scene(
-            "walker_floor_lit",
-            &[("amplitude_t: 0.0145", "amplitude_t: 0.016")],
-        ),
-        30.0,
-    );
+    let r = run(&scene("walker_floor_lit", &[]), 30.0);
     let v = r.speed_x(SETTLE_S);
-    eprintln!("lit walker at 16 mT: {:.2} µm/s", 1e6 * v);
+    eprintln!("lit walker: {:.2} µm/s", 1e6 * v);
     assert!(
         v * (30.0 - SETTLE_S) > 0.5e-3,
         "walks at least 0.5 mm in 20 s: {v} m/s"
@@ -241,18 +233,18 @@ fn light_off_flattens_the_walker_and_stops_it() {
 
 /// The SP2 gel bleaches through under continued light (thesis fig. 4.4 B–D): the rest
 /// curvature of its legs peaks and then falls as the hydrophobicity gradient disappears,
-/// and the walker gradually loses its walking ability: it walks at the peak and slower
-/// once flattened. (The thesis's SP2 walker all but stops; this one, whose arms stay more
-/// curled than its legs, still rocks forward at 1800 s. The speeds are printed for the
-/// README.)
+/// and the walker gradually loses its walking ability: it walks at the peak, slower once
+/// its legs are flat, and not at all once its arms are flat too. (The arms, curled ≈ 3.7×
+/// more by the wires across them, turn their outer pieces away from the light and bleach
+/// last: flat by ≈ 3000 s. The speeds are printed for the README.)
 #[test]
-fn sp2_walker_flattens_under_continued_light() {
+fn sp2_walker_walks_then_loses_its_gait_under_continued_light() {
     let after = |exposure_s: f64| {
         scene(
             "walker_sp2_transient",
             &[(
-                "duration_s: 1800",
-                &format!("duration_s: 1800\ninitial: {{pre_exposure_s: {exposure_s}}}"),
+                "duration_s: 3600",
+                &format!("duration_s: 3600\ninitial: {{pre_exposure_s: {exposure_s}}}"),
             )],
         )
     };
@@ -263,24 +255,34 @@ fn sp2_walker_flattens_under_continued_light() {
     };
     let (peak, late) = (curvature(&after(600.0)), curvature(&after(1800.0)));
     eprintln!("SP2 leg rest curvature: {peak:.0} 1/m at 600 s, {late:.0} 1/m at 1800 s");
-    assert!(late < 0.25 * peak, "flattens: {late} vs {peak}");
-    let [early, flattened] = [600.0, 1800.0].map(|exposure| {
-        let v = run(&after(exposure), 30.0).speed_x(SETTLE_S);
+    assert!(late < 0.25 * peak, "legs flatten: {late} vs {peak}");
+    let [early, legs_flat, all_flat] = std::thread::scope(|s| {
+        [600.0, 1800.0, 3600.0]
+            .map(|exposure| s.spawn(move || run(&after(exposure), 30.0).speed_x(SETTLE_S)))
+            .map(|job| job.join().unwrap())
+    });
+    for (exposure, v) in [600, 1800, 3600].iter().zip([early, legs_flat, all_flat]) {
         eprintln!(
             "SP2 walker after {exposure} s of light: {:.2} µm/s",
             1e6 * v
         );
-        v
-    });
+    }
     // It walks at the peak (at least the 0.5 mm in 20 s the lit SP1 test asks for) and
-    // loses speed as it flattens.
+    // loses speed as it flattens...
     assert!(
         early * (30.0 - SETTLE_S) > 0.5e-3,
         "walks at the peak: {early} m/s"
     );
     assert!(
-        flattened < early,
-        "slows as it flattens: {flattened} vs {early} m/s"
+        legs_flat < early,
+        "slows as its legs flatten: {legs_flat} vs {early} m/s"
+    );
+    // ...until, flat, it makes no more progress than the dark walker: below 1e-3 body
+    // lengths per field cycle.
+    let per_cycle = all_flat.abs() / FIELD_HZ;
+    assert!(
+        per_cycle < 1e-3 * BODY_LENGTH_M,
+        "still walks after 3600 s: {per_cycle} m per cycle"
     );
 }
 
