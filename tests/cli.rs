@@ -73,14 +73,8 @@ fn check_reports_submodels_for_every_shipped_scene() {
         ] {
             assert!(stdout.contains(name), "{}: {stdout}", path.display());
         }
-        // `solver.integrator: auto`: backward Euler where there is a floor to touch.
-        let text = std::fs::read_to_string(&path).unwrap();
-        let scheme = if text.contains("floor:") {
-            "(backward_euler)"
-        } else {
-            "(bdf2)"
-        };
-        assert!(stdout.contains(scheme), "{}: {stdout}", path.display());
+        // `solver.integrator: auto` (no shipped scene sets another) resolves to BDF2.
+        assert!(stdout.contains("(bdf2)"), "{}: {stdout}", path.display());
     }
 }
 

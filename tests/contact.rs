@@ -19,6 +19,42 @@ fn plate_scene(environment: &str, dt_s: f64) -> Simulation {
     Simulation::from_scene(&Scene::from_yaml_str(&text).unwrap()).unwrap()
 }
 
+/// BDF2 (the `auto` integrator) runs while the plate falls, falls back to backward Euler
+/// on the step after its corners start to press on the floor (its velocity jumps
+/// there: BDF2's two-step history does not hold across it), and runs again once the
+/// same corners keep pressing.
+#[test]
+fn bdf2_falls_back_to_backward_euler_only_when_the_pressing_contacts_change() {
+    let text = "name: drop\nduration_s: 1\n\
+         robot: {kind: strip, length_m: 0.01, width_m: 0.005, thickness_m: 0.0005, \
+         segments: 1, position_m: [0, 0, 0.0005]}\n\
+         material: {preset: sp1}\nenvironment: {floor: {}}\nsolver: {dt_s: 0.001}\n";
+    let mut sim = Simulation::from_scene(&Scene::from_yaml_str(text).unwrap()).unwrap();
+    // (sim time at the step start, pressing at the step start, second order); a step's
+    // contacts are detected at its start and then listed by `contacts()`.
+    let mut steps = Vec::new();
+    while sim.time_s() < 0.5 {
+        let t = sim.time_s();
+        let second_order = sim.step().unwrap().second_order;
+        let pressing = sim.contacts().iter().any(|c| c.lagged_normal_force_n > 0.0);
+        steps.push((t, pressing, second_order));
+    }
+    // 0.5 mm of free fall takes sqrt(2h/g) ≈ 10 ms: BDF2 from the second step on.
+    let landing = steps.iter().position(|s| s.1).expect("the plate lands");
+    assert!(landing > 5, "lands at step {landing}");
+    assert!(steps[1..landing].iter().all(|s| s.2), "BDF2 in free fall");
+    assert!(!steps[landing].2, "backward Euler on the landing step");
+    // Resting on its four corners over the last 0.25 s (the penalty mode, ω·dt ≈ 2.3,
+    // has long decayed): BDF2 throughout.
+    let resting = steps.iter().filter(|s| s.0 >= 0.25);
+    assert!(resting.clone().all(|s| s.1 && s.2), "BDF2 while resting");
+    eprintln!(
+        "drop: lands at step {landing}, {} of {} steps backward Euler",
+        steps.iter().filter(|s| !s.2).count(),
+        steps.len()
+    );
+}
+
 fn weight_n(sim: &Simulation) -> f64 {
     sim.body().mass_kg() * G
 }
@@ -39,8 +75,9 @@ fn resting_plate_sinks_by_weight_over_stiffness() {
     let sink = weight_n(&sim) / (4.0 * k);
     let z = sim.observe().centroid_m[2];
     let expected = 0.25e-3 - sink;
-    // Backward Euler on the normal mode (ω·dt ≈ 2.3) has decayed to rounding after 500
-    // steps; the Newton tolerance (1e-9 of the piece length) bounds the rest.
+    // BDF2, L-stable like backward Euler, has damped the normal mode (ω·dt ≈ 2.3) to
+    // rounding after 500 steps; the Newton tolerance (1e-9 of the piece length) bounds
+    // the rest.
     assert!(
         (z - expected).abs() < 1e-3 * sink,
         "z = {z}, expected {expected} (sink {sink})"

@@ -18,7 +18,7 @@
 //! and every step is globalised by an Armijo line search on Φ.
 
 use super::body::{Attachment, Body, JointParams};
-use super::contact::{ContactLaw, ContactPoint};
+use super::contact::{ContactLaw, ContactPoint, Partner};
 use super::eigenstrain::RestShapeState;
 use super::elastic::{ChildFrame, JointSpring, ParentFrame, evaluate_joint, joint_strain};
 use super::fluid::FluidLoads;
@@ -95,10 +95,11 @@ pub enum Dynamics {
 pub enum Scheme {
     /// First order, L-stable, dissipates O(dt) of the motion's energy.
     BackwardEuler,
-    /// Second order (BDF2), A-stable; a step falls back to backward Euler when it or
-    /// the step before it touches anything (BDF2's history does not hold across the
-    /// velocity jump of an impact), on the first step, after a step of another length
-    /// and after [`Stepper::forget_history`].
+    /// Second order (BDF2), A- and L-stable; a step falls back to backward Euler when
+    /// the pairs in contact changed since the step before (a landing or a lift-off:
+    /// BDF2's history does not hold across the velocity jump of an impact), on the
+    /// first step, after a step of another length and after [`Stepper::forget_history`].
+    /// Pieces that stay in contact (a standing foot) keep BDF2.
     Bdf2,
 }
 
@@ -136,6 +137,8 @@ pub struct StepStats {
     pub residual: f64,
     /// Whether a Levenberg–Marquardt shift was needed (indefinite Hessian).
     pub regularised: bool,
+    /// Whether the step was BDF2 (false: backward Euler, or a quasi-static solve).
+    pub second_order: bool,
 }
 
 /// Quantities of the body that change only when the rest shape changes.
@@ -296,7 +299,29 @@ pub struct Stepper {
 struct PreviousStep {
     state: BodyState,
     dt_s: f64,
-    touching: bool,
+    pressing: Vec<PressingPair>,
+}
+
+/// A piece pressing on a solid at a step start: the piece, and the partner piece
+/// (`None` for a static solid).
+type PressingPair = (usize, Option<usize>);
+
+/// The distinct pairs that press (penetrate, so carry a normal force) at the step start,
+/// in detection order (listed by piece, then partner).
+fn pressing_pairs(loads: &Loads) -> Vec<PressingPair> {
+    let mut pairs: Vec<PressingPair> = Vec::new();
+    for c in loads.contact.iter().flat_map(|c| c.points) {
+        if c.lagged_normal_force_n > 0.0 {
+            let partner = match c.partner {
+                Partner::Fixed(_) => None,
+                Partner::Piece { index, .. } => Some(index),
+            };
+            if !pairs.contains(&(c.piece, partner)) {
+                pairs.push((c.piece, partner));
+            }
+        }
+    }
+    pairs
 }
 
 impl Stepper {
@@ -329,12 +354,12 @@ impl Stepper {
         settings: &NewtonSettings,
     ) -> StepStats {
         let touching = loads.contact.is_some_and(|c| !c.points.is_empty());
+        let pressing = pressing_pairs(loads);
         let previous = self.previous.take();
         let history = previous.as_ref().filter(|p| {
             self.scheme == Scheme::Bdf2
                 && dynamics == Dynamics::Inertial
-                && !touching
-                && !p.touching
+                && p.pressing == pressing
                 && p.dt_s == dt_s
         });
         let frame = self.step_frame(
@@ -355,6 +380,7 @@ impl Stepper {
             update_norm: f64::INFINITY,
             residual: f64::INFINITY,
             regularised: false,
+            second_order: history.is_some(),
         };
         let mut trial = config.clone();
         // Whether `self.grad`/`self.tree` already hold the derivatives at `config` (an
@@ -442,7 +468,7 @@ impl Stepper {
             .map(|state| PreviousStep {
                 state,
                 dt_s,
-                touching,
+                pressing,
             });
         stats
     }

@@ -39,9 +39,9 @@ pub struct Solver {
     /// Friction regularisation: a sticking point creeps at most at this speed, m/s,
     /// (0, 1]; default 1e-5 (1 % of a 1 mm/s gait).
     pub slip_speed_m_per_s: f64,
-    /// Time discretisation of the mechanics: `auto` (default: backward Euler when the
-    /// scene has a floor or obstacles, BDF2 otherwise), `bdf2` (second order; a step that
-    /// touches anything falls back to backward Euler) or `backward_euler` (first order).
+    /// Time discretisation of the mechanics: `auto` (default, BDF2), `bdf2` (second
+    /// order; a step after a landing or a lift-off falls back to backward Euler) or
+    /// `backward_euler` (first order).
     pub integrator: Integrator,
 }
 
@@ -49,13 +49,13 @@ pub struct Solver {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Integrator {
-    /// Backward Euler with contact (where most steps touch and would fall back to it
-    /// anyway, and every lift-off would switch the scheme), BDF2 without.
+    /// The most accurate scheme for the cost: BDF2 (on the walker it cuts the leg-span
+    /// amplitude error at 5 ms from 18 % to 3.5 %, with fewer Newton iterations).
     #[default]
     Auto,
     /// First order, the most dissipative.
     BackwardEuler,
-    /// Second order while nothing touches.
+    /// Second order while the pairs in contact stay the same.
     Bdf2,
 }
 

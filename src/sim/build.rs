@@ -12,7 +12,7 @@ use crate::scene::{
     Clamp, Environment, FieldSpec, Floor, Integrator, Light, M3_PER_MICROLITRE, Magnetization,
     Robot,
 };
-use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 
 /// The rod network of a robot.
 pub fn body(robot: &Robot, material: &Material) -> Body {
@@ -98,12 +98,13 @@ pub fn place(
         .iter_mut()
         .zip(placement.orientation.iter_mut())
     {
-        *x = pose * *x;
+        // `pose * vector` would only rotate: positions are points.
+        *x = pose.transform_point(&Point3::from(*x)).coords;
         *q = pose.rotation * *q;
     }
     for joint in &mut body.joints {
         if let Attachment::World { position_m, frame } = &mut joint.parent {
-            *position_m = pose * *position_m;
+            *position_m = pose.transform_point(&Point3::from(*position_m)).coords;
             *frame = pose.rotation * *frame;
         }
     }
@@ -177,10 +178,9 @@ pub fn obstacles(env: &Environment) -> Vec<Obstacle> {
     floor.chain(boxes).collect()
 }
 
-/// The mechanics step's time discretisation; `contact`: the scene has solids to touch.
-pub fn scheme(integrator: Integrator, contact: bool) -> Scheme {
+/// The mechanics step's time discretisation.
+pub fn scheme(integrator: Integrator) -> Scheme {
     match integrator {
-        Integrator::Auto if contact => Scheme::BackwardEuler,
         Integrator::BackwardEuler => Scheme::BackwardEuler,
         Integrator::Auto | Integrator::Bdf2 => Scheme::Bdf2,
     }

@@ -163,7 +163,7 @@ impl Simulation {
             .active
             .then(|| build::fluid_loads(&scene.environment, &scene.robot, &body, &mech.length_m))
             .flatten();
-        let scheme = build::scheme(scene.solver.integrator, submodels.contact.active);
+        let scheme = build::scheme(scene.solver.integrator);
         let stepper = Stepper::new(&body, scheme);
         let gravity_m_per_s2 = if submodels.gravity.active {
             Vector3::from(scene.environment.gravity_m_per_s2)
