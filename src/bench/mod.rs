@@ -32,6 +32,10 @@ pub struct Grid {
     pub layers: Vec<u32>,
     /// The converged reference.
     pub reference: Setting,
+    /// The reference coarsened once in one resolution at a time (step doubled, segments
+    /// halved, layers halved with chemistry), each with what it changes: how far these
+    /// move the observables bounds the reference's own error.
+    pub reference_checks: Vec<(&'static str, Setting)>,
     /// Sim time of every run, s.
     pub duration_s: f64,
 }
@@ -44,6 +48,11 @@ impl Grid {
         let dt = scene.solver.dt_s;
         let n = segments_of(scene);
         let layers = scene.solver.chemistry_layers;
+        let reference = Setting {
+            dt_s: dt / 8.0,
+            segments: 4 * n,
+            layers: if has_chemistry { 2 * layers } else { layers },
+        };
         Grid {
             dt_s: vec![dt / 2.0, dt, 2.0 * dt, 4.0 * dt],
             segments: vec![(n / 2).max(1), n, 2 * n],
@@ -52,11 +61,8 @@ impl Grid {
             } else {
                 vec![layers]
             },
-            reference: Setting {
-                dt_s: dt / 8.0,
-                segments: 4 * n,
-                layers: if has_chemistry { 2 * layers } else { layers },
-            },
+            reference,
+            reference_checks: reference_checks(&reference, has_chemistry),
             duration_s: scene.duration_s,
         }
     }
@@ -83,6 +89,37 @@ impl Grid {
     pub fn sample_interval_s(&self) -> f64 {
         self.dt_s.iter().copied().fold(0.0, f64::max)
     }
+}
+
+/// `reference` coarsened once in each resolution: the step doubled, the segments halved
+/// and, with chemistry, the layers halved.
+fn reference_checks(reference: &Setting, has_chemistry: bool) -> Vec<(&'static str, Setting)> {
+    let mut checks = vec![
+        (
+            "step doubled",
+            Setting {
+                dt_s: 2.0 * reference.dt_s,
+                ..*reference
+            },
+        ),
+        (
+            "segments halved",
+            Setting {
+                segments: (reference.segments / 2).max(1),
+                ..*reference
+            },
+        ),
+    ];
+    if has_chemistry {
+        checks.push((
+            "layers halved",
+            Setting {
+                layers: (reference.layers / 2).max(2),
+                ..*reference
+            },
+        ));
+    }
+    checks
 }
 
 /// Segments per limb or strip of `scene`.
@@ -262,6 +299,10 @@ impl Errors {
     }
 }
 
+/// One measured run with its errors against the reference, or its setting and why it
+/// failed (a coarse step may diverge).
+pub type Measured = Result<(Run, Errors), (Setting, String)>;
+
 /// A measured grid.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Report {
@@ -271,9 +312,11 @@ pub struct Report {
     pub length_m: f64,
     /// The reference run.
     pub reference: Run,
-    /// Every grid run with its errors, or the setting and why it failed (a coarse step
-    /// may diverge).
-    pub runs: Vec<Result<(Run, Errors), (Setting, String)>>,
+    /// Each reference check with its run and how far it moved from the reference, or
+    /// why it failed.
+    pub reference_checks: Vec<(&'static str, Measured)>,
+    /// Every grid run.
+    pub runs: Vec<Measured>,
 }
 
 /// Measure `grid` for `scene`; `progress` hears each finished run.
@@ -285,21 +328,24 @@ pub fn work_precision(
     let sample = grid.sample_interval_s();
     let reference = measure(scene, &grid.reference, grid.duration_s, sample)?;
     progress(&reference);
-    let mut runs = Vec::new();
-    for setting in grid.settings() {
-        runs.push(match measure(scene, &setting, grid.duration_s, sample) {
-            Ok(run) => {
-                progress(&run);
-                let errors = Errors::of(&run.measures, &reference.measures);
-                Ok((run, errors))
-            }
-            Err(e) => Err((setting, e.to_string())),
-        });
-    }
+    let mut against_reference = |setting: &Setting| {
+        let run = measure(scene, setting, grid.duration_s, sample)
+            .map_err(|e| (*setting, e.to_string()))?;
+        progress(&run);
+        let errors = Errors::of(&run.measures, &reference.measures);
+        Ok((run, errors))
+    };
+    let reference_checks = grid
+        .reference_checks
+        .iter()
+        .map(|(what, setting)| (*what, against_reference(setting)))
+        .collect();
+    let runs = grid.settings().iter().map(against_reference).collect();
     Ok(Report {
         scene: scene.name.clone(),
         length_m: scene.robot.scale_m(),
         reference,
+        reference_checks,
         runs,
     })
 }
@@ -370,5 +416,32 @@ mod tests {
             assert_eq!(ratio, ratio.round(), "dt {dt} does not divide {sample}");
         }
         assert!(grid.reference.segments > *grid.segments.iter().max().unwrap());
+    }
+
+    #[test]
+    fn each_reference_check_coarsens_one_resolution_once() {
+        let scene =
+            Scene::from_yaml_str(include_str!("../../launch_configs/swimmer_lit.yaml")).unwrap();
+        let r = Grid::around(&scene, true).reference;
+        let checks = Grid::around(&scene, true).reference_checks;
+        let settings: Vec<Setting> = checks.iter().map(|(_, s)| *s).collect();
+        let doubled = Setting {
+            dt_s: 2.0 * r.dt_s,
+            ..r
+        };
+        let halved = Setting {
+            segments: r.segments / 2,
+            ..r
+        };
+        let thinner = Setting {
+            layers: r.layers / 2,
+            ..r
+        };
+        assert_eq!(settings, [doubled, halved, thinner]);
+        // The doubled step still lands on every sample.
+        let ratio = Grid::around(&scene, true).sample_interval_s() / doubled.dt_s;
+        assert_eq!(ratio, ratio.round());
+        // Without chemistry the layers are not a resolution.
+        assert_eq!(Grid::around(&scene, false).reference_checks.len(), 2);
     }
 }

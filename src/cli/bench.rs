@@ -39,20 +39,28 @@ pub fn bench(path: &Path, args: GridArgs, out_dir: &Path) -> Result<(), Box<dyn 
     grid.dt_s = args.dt_s.unwrap_or(grid.dt_s);
     grid.segments = args.segments.unwrap_or(grid.segments);
     grid.layers = args.layers.unwrap_or(grid.layers);
-    for setting in grid.settings().iter().chain([&grid.reference]) {
+    let checks = grid.reference_checks.iter().map(|(_, s)| s);
+    for setting in grid
+        .settings()
+        .iter()
+        .chain([&grid.reference])
+        .chain(checks)
+    {
         // Every value must pass the scene's own checks.
         Scene::from_yaml_str(&serde_norway::to_string(&bench::with_setting(
             &scene, setting,
         ))?)?;
     }
     eprintln!(
-        "bench \"{}\": {} runs of {} s and a reference at dt {} ms, {} segments, {} layers",
+        "bench \"{}\": {} runs of {} s and a reference at dt {} ms, {} segments, {} layers \
+         (and {} checks of it)",
         scene.name,
         grid.settings().len(),
         grid.duration_s,
         grid.reference.dt_s * 1e3,
         grid.reference.segments,
-        grid.reference.layers
+        grid.reference.layers,
+        grid.reference_checks.len()
     );
     let report = bench::work_precision(&scene, &grid, |run| {
         eprintln!(
@@ -110,6 +118,27 @@ fn table(report: &Report) -> String {
         v[2] * 1e3,
         r.real_time_factor()
     );
+    let checks: Vec<String> = report
+        .reference_checks
+        .iter()
+        .map(|(what, check)| match check {
+            Ok((_, e)) => format!(
+                "{what}: leg-span amplitude {}, mean velocity {}, final centroid {:.4} mm",
+                percent(e.leg_span_amplitude),
+                percent(e.mean_velocity),
+                e.final_centroid_m * 1e3
+            ),
+            Err((_, why)) => format!("{what}: failed: {why}"),
+        })
+        .collect();
+    if !checks.is_empty() {
+        let _ = writeln!(
+            out,
+            "Reference check: the reference coarsened once moves by ({}). Its own error is \
+             of that order, so grid errors below it are not resolved.\n",
+            checks.join("; ")
+        );
+    }
     out.push_str(
         "| dt (ms) | segments | layers | pieces | Newton/step | wall (s) | CPU (s) | real-time factor | leg-span amplitude err | mean velocity err | centroid err (mm) | heading err (deg) | tip err (mm) |\n",
     );
@@ -181,16 +210,23 @@ fn csv(report: &Report) -> String {
     };
     row("reference", &report.reference, None);
     let mut failures = Vec::new();
+    for (what, check) in &report.reference_checks {
+        let role = format!("reference_check_{}", what.replace(' ', "_"));
+        match check {
+            Ok((run, e)) => row(&role, run, Some(e)),
+            Err((setting, why)) => failures.push((role, *setting, why.clone())),
+        }
+    }
     for r in &report.runs {
         match r {
             Ok((run, e)) => row("grid", run, Some(e)),
-            Err(f) => failures.push(f),
+            Err((setting, why)) => failures.push(("grid".into(), *setting, why.clone())),
         }
     }
-    for (s, why) in failures {
+    for (role, s, why) in failures {
         let _ = writeln!(
             out,
-            "grid,{},{},{},,,,,,,,,,,,,\"{}\"",
+            "{role},{},{},{},,,,,,,,,,,,,\"{}\"",
             s.dt_s,
             s.segments,
             s.layers,
