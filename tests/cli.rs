@@ -202,13 +202,30 @@ fn bench_compares_each_run_with_the_reference_and_writes_the_report() {
     let csv = std::fs::read_to_string(dir.join("cantilever_elastica.csv")).unwrap();
     let rows: Vec<Vec<&str>> = csv.lines().map(|l| l.split(',').collect()).collect();
     let column = |name: &str| rows[0].iter().position(|h| *h == name).unwrap();
-    let (role, segments, tip) = (column("role"), column("segments"), column("tip_err_m"));
-    assert_eq!(rows.len(), 4, "{csv}");
+    let (role, dt, segments, tip) = (
+        column("role"),
+        column("dt_s"),
+        column("segments"),
+        column("tip_err_m"),
+    );
+    assert_eq!(rows.len(), 6, "{csv}");
     assert_eq!((rows[1][role], rows[1][segments]), ("reference", "80"));
     assert_eq!(rows[1][tip], "", "the reference has no error");
     let tip_err = |row: &[&str]| row[tip].parse::<f64>().unwrap();
-    assert_eq!((rows[2][segments], tip_err(&rows[2]) > 1e-9), ("5", true));
-    assert_eq!((rows[3][segments], tip_err(&rows[3])), ("80", 0.0));
+    // The reference coarsened once in each resolution (no layers: no chemistry here),
+    // each measured against it.
+    assert_eq!(
+        (rows[2][role], rows[2][dt], rows[2][segments]),
+        ("reference_check_step_doubled", "0.00025", "80")
+    );
+    assert_eq!(
+        (rows[3][role], rows[3][dt], rows[3][segments]),
+        ("reference_check_segments_halved", "0.000125", "40")
+    );
+    assert!(tip_err(&rows[2]) > 0.0 && tip_err(&rows[3]) > 0.0);
+    assert!(stdout.contains("Reference check: the reference coarsened once moves by"));
+    assert_eq!((rows[4][segments], tip_err(&rows[4]) > 1e-9), ("5", true));
+    assert_eq!((rows[5][segments], tip_err(&rows[5])), ("80", 0.0));
     let svg = std::fs::read_to_string(dir.join("cantilever_elastica.svg")).unwrap();
     assert!(svg.starts_with("<svg") && svg.matches("<circle").count() >= 2);
     assert!(dir.join("cantilever_elastica.md").exists());
