@@ -17,7 +17,11 @@ const TARGET_X_M: f64 = -4e-3;
 
 fn main() {
     let out = common::out_dir();
-    let settings = PhototaxisSettings::swimmer();
+    let scene = common::shipped_scene("swimmer_phototaxis");
+    let secondary = scene.lights.iter().find(|l| l.name == "secondary");
+    let settings = secondary
+        .and_then(PhototaxisSettings::following)
+        .expect("swimmer_phototaxis.yaml has a spot light named secondary");
     let start = LocalSim::new(common::commanded("swimmer_phototaxis"));
     let wall = std::time::Instant::now();
     let run = |target_x_m: f64, label: &str| {

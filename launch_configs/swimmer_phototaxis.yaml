@@ -2,12 +2,14 @@
 # plus a secondary light limited to a spot on the +x wing (centre x = 8.5 mm, radius
 # 6.5 mm: that wing's outer 13 mm, not the other wing). A spot from below stands in for
 # the thesis's side light, which would graze the flat sheet (incident flux ∝ max(0, −n·d)).
-# The lit wing stiffens (pa gel) and also curls more: the light cannot stiffen without
-# bending. Stiffness alone steers toward the stiffer wing (swimmer_stiff_wing.yaml, the
-# thesis's fig. 5.7c); the extra curl steers away from it. With these lights the curl
-# wins and the swimmer drifts toward −x, away from the spot (see tests/swimmer.rs).
+# The spot's intensity is set by the thesis's reading of the experiment: the lit wing is
+# at the lit modulus, 4× the dark one (6 vs 1.5 kPa, fig. 5.6). At 2000 mW/cm² the spot
+# bleaches its wing through, to ×3.8 of the dark gel at the spot's centre and back to
+# the other wing's slight bend; the stiffer wing thrusts less and the swimmer goes
+# toward the spot, as in fig. 5.7b. (Weaker spots stiffen less and curl their wing more:
+# at 30 mW/cm², ×1.16 and a 10× stronger bend, the curl wins and it drifts away.)
 name: swimmer phototaxis
-description: "PA swimmer, 3 mW/cm² from below + 30 mW/cm² spot on the +x wing, 5 mT along z at 1 Hz"
+description: "PA swimmer, 3 mW/cm² from below + 2000 mW/cm² spot on the +x wing, 5 mT along z at 1 Hz"
 duration_s: 10
 robot:
   kind: strip
@@ -24,7 +26,7 @@ lights:
     intensity_mw_per_cm2: 3
   - name: secondary
     direction: [0, 0, 1]
-    intensity_mw_per_cm2: 30
+    intensity_mw_per_cm2: 2000
     spot: {center_m: [0.0085, 0], radius_m: 0.0065}
 initial:
   pre_exposure_s: 120

@@ -120,11 +120,10 @@ fn swimmer_moves_toward_the_stiffer_wing() {
 }
 
 #[test]
-fn side_spot_stiffens_its_wing_and_steers_the_swimmer() {
-    // A spot on the +x wing (fig. 5.7b) both stiffens it (pa gel) and curls it more: the
-    // stiffening alone steers toward the wing (test above), the extra curl away from it.
-    // Which wins depends on the lights (see the scene header); what holds for any of
-    // them is that the spot steers, and that the mirrored spot steers the mirrored way.
+fn side_spot_stiffens_its_wing_and_the_swimmer_follows_it() {
+    // A spot that brings the +x wing to the lit modulus (fig. 5.6; see the scene header)
+    // steers the swimmer toward it, as the thesis's swimmer follows its side light (fig.
+    // 5.7b), and the mirrored spot the mirrored way.
     let s = sim(PHOTOTAXIS);
     let rest = s.rest_shapes();
     let half = rest.len() / 2;
@@ -133,7 +132,9 @@ fn side_spot_stiffens_its_wing_and_steers_the_swimmer() {
     };
     let (dim, lit) = (mean(&rest[..half]), mean(&rest[half..]));
     println!("phototaxis: wing bending stiffness ×{lit:.3} (lit, +x) vs ×{dim:.3}");
-    assert!(lit > dim, "the lit wing is stiffer");
+    // The spot covers 13 of the wing's 15 mm and the wing's root stays dim, so its mean
+    // is below the ×4 of a fully lit gel; at least twice the dim wing's.
+    assert!(lit > 2.0 * dim, "the lit wing is stiffer");
     let mirrored = PHOTOTAXIS.replace("center_m: [0.0085, 0]", "center_m: [-0.0085, 0]");
     let (d, m, effect, mismatch) = mirror_pair(PHOTOTAXIS, &mirrored);
     println!(
@@ -144,14 +145,11 @@ fn side_spot_stiffens_its_wing_and_steers_the_swimmer() {
         effect.abs() / LENGTH_M,
         mismatch / LENGTH_M
     );
+    assert!(d > 0.0 && m < 0.0, "toward the spot: {d:.3e}, {m:.3e}");
     // The mirror pair would cancel exactly if the run kept the x → −x symmetry; what it
     // does not cancel (rounding amplified by the flapping) must stay below half the
     // spot's effect, and that effect beyond the no-motion bound of 1e-3 L per cycle.
-    assert!(
-        effect.abs() / LENGTH_M > 1e-3,
-        "{:.3e} L",
-        effect / LENGTH_M
-    );
+    assert!(effect / LENGTH_M > 1e-3, "{:.3e} L", effect / LENGTH_M);
     assert!(
         mismatch < 0.5 * effect.abs(),
         "effect {effect:.3e} m, mismatch {mismatch:.3e} m"

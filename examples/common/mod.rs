@@ -19,12 +19,16 @@ pub fn out_dir() -> PathBuf {
     dir
 }
 
-/// The shipped scene `launch_configs/<name>.yaml`, built to be driven by commands.
-pub fn commanded(name: &str) -> Simulation {
+/// The shipped scene `launch_configs/<name>.yaml`.
+pub fn shipped_scene(name: &str) -> Scene {
     let path = format!("{}/launch_configs/{name}.yaml", env!("CARGO_MANIFEST_DIR"));
     let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
-    let scene = Scene::from_yaml_str(&text).unwrap_or_else(|e| panic!("{path}: {e}"));
-    Simulation::from_scene_for(&scene, Drive::Commanded).unwrap()
+    Scene::from_yaml_str(&text).unwrap_or_else(|e| panic!("{path}: {e}"))
+}
+
+/// The shipped scene `launch_configs/<name>.yaml`, built to be driven by commands.
+pub fn commanded(name: &str) -> Simulation {
+    Simulation::from_scene_for(&shipped_scene(name), Drive::Commanded).unwrap()
 }
 
 /// Write `rows` under `header` (comma-separated) to `path`.

@@ -28,20 +28,22 @@ pub struct PhototaxisSettings {
 }
 
 impl PhototaxisSettings {
-    /// The secondary spot of `swimmer_phototaxis.yaml` (30 mW/cm², centre 8.5 mm out,
-    /// radius 6.5 mm: one wing's outer 13 mm), re-placed every 2 field cycles (2 s),
-    /// looking ahead by the `pa` swelling time τ_sw = 15 s.
-    pub fn swimmer() -> Self {
-        PhototaxisSettings {
-            light: "secondary".into(),
-            direction: [0.0, 0.0, 1.0],
-            intensity_w_per_m2: 300.0,
-            offset_m: 0.0085,
-            radius_m: 0.0065,
+    /// Move the scene's spot light `light` (its name, direction, intensity, radius, and
+    /// the distance of its centre from the body's centre, which starts at x = 0),
+    /// re-placed every 2 s (two field cycles of the shipped swimmer), looking ahead by the
+    /// `pa` swelling time τ_sw = 15 s, for 60 s. `None` for a light without a spot.
+    pub fn following(light: &Light) -> Option<Self> {
+        let spot = light.spot.as_ref()?;
+        Some(PhototaxisSettings {
+            light: light.name.clone(),
+            direction: light.direction,
+            intensity_w_per_m2: light.intensity_w_per_m2(),
+            offset_m: spot.center_m[0].abs(),
+            radius_m: spot.radius_m,
             period_s: 2.0,
             lead_s: 15.0,
             duration_s: 60.0,
-        }
+        })
     }
 }
 
