@@ -140,13 +140,13 @@ fn gaits_over_field_grid(magnetization_a_per_m: Option<f64>) -> Vec<Gait> {
 /// Pre-exposure intensities of the lit walker, mW/cm² (the steps of fig. 4.4E–F).
 const INTENSITIES_MW_PER_CM2: [f64; 4] = [48.0, 96.0, 144.0, 192.0];
 
-/// Incline scenes and their pre-exposure intensity, mW/cm²: the shipped 96, and 300,
-/// which bends the legs more (rest curvature ≈ 470 instead of ≈ 208 1/m).
+/// Incline scenes and their pre-exposure intensity, mW/cm²: the flat floor's 96, and the
+/// shipped 192, which bends the legs more (rest curvature ≈ 148 instead of ≈ 85 1/m).
 const INCLINE_RUNS: [(&str, f64); 4] = [
     ("walker_incline_up", 96.0),
     ("walker_incline_down", 96.0),
-    ("walker_incline_up", 300.0),
-    ("walker_incline_down", 300.0),
+    ("walker_incline_up", 192.0),
+    ("walker_incline_down", 192.0),
 ];
 
 /// Light exposures of the SP2 walker's rows, s: its bend peaks at ≈ 450 s, its legs are
@@ -223,7 +223,7 @@ fn main() {
             .map(|(name, i)| {
                 s.spawn(move || {
                     let edit = (
-                        "intensity_mw_per_cm2: 96",
+                        "intensity_mw_per_cm2: 192",
                         format!("intensity_mw_per_cm2: {i}"),
                     );
                     walker_velocity(&scene(name, &[edit]))

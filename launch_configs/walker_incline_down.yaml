@@ -1,5 +1,6 @@
 # The lit cross walker descending the 9° incline of walker_incline_up.yaml: the field turns
-# the other way (sense cw), so it walks toward −x, downhill (thesis fig. 4.6A–B).
+# the other way (sense cw), so it walks toward −x, downhill (thesis fig. 4.6A–B). Lit as
+# walker_incline_up.yaml (192 mW/cm², see there).
 name: walker descending a 9 degree incline
 description: "lit SP1 cross walker in water walking down a 9 deg glass incline"
 duration_s: 60
@@ -17,7 +18,7 @@ material:
 lights:
   - name: bottom
     direction: [0, 0, 1]
-    intensity_mw_per_cm2: 96
+    intensity_mw_per_cm2: 192
 initial:
   pre_exposure_s: 1800
 field:

@@ -187,6 +187,36 @@ fn speed_follows_frequency_field_and_sense() {
     );
 }
 
+/// The shipped 9° incline scenes (thesis fig. 4.6A–B): with its field set to climb the
+/// walker climbs, and with the field turned the other way it descends faster (the slope's
+/// share of its weight helps one way and hinders the other). Mean velocity along the
+/// slope over 10–40 s.
+#[test]
+fn walker_climbs_the_incline_and_descends_it_faster() {
+    let slope = 9.0_f64.to_radians();
+    let along_slope = |name: &str| {
+        let mut sim = Simulation::from_scene(&scene(name, &[])).unwrap();
+        sim.run_until(SETTLE_S, |_| {}).unwrap();
+        let a = sim.observe().centroid_m;
+        sim.run_until(SETTLE_S + 30.0, |_| {}).unwrap();
+        let b = sim.observe().centroid_m;
+        ((b[0] - a[0]) * slope.cos() + (b[2] - a[2]) * slope.sin()) / 30.0
+    };
+    let [up, down] = std::thread::scope(|s| {
+        ["walker_incline_up", "walker_incline_down"]
+            .map(|name| s.spawn(move || along_slope(name)))
+            .map(|job| job.join().unwrap())
+    });
+    eprintln!(
+        "9° incline: up {:.2} µm/s, down {:.2} µm/s along the slope",
+        1e6 * up,
+        1e6 * down
+    );
+    // Climbs by more than the no-progress bound of 1e-3 body lengths per cycle.
+    assert!(up > 1e-3 * BODY_LENGTH_M * FIELD_HZ, "climbs: {up} m/s");
+    assert!(down < -up, "descends faster: {down} vs {up} m/s");
+}
+
 /// Switching the light off lets the arch relax flat with the swelling time τ_sw and the
 /// walk stops. τ_sw is shortened to 20 s here so that three swelling times fit a short
 /// run; the mechanism is the same at the preset's 450 s (time scales with τ_sw).
