@@ -235,8 +235,10 @@ fn a_server_killed_mid_request_fails_the_call_instead_of_hanging() {
         server.kill();
     });
     let start = Instant::now();
+    // Far more steps than the server can take before the kill at 300 ms, in any build
+    // (3000 strip steps take under 300 ms in release).
     let e = client
-        .step(&[], Advance::Steps(LONG_STEPS))
+        .step(&[], Advance::Steps(100_000_000))
         .expect_err("the server was killed during the call");
     killer.join().unwrap();
     assert!(
