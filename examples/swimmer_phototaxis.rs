@@ -1,7 +1,8 @@
 //! Swimmer steering by light (thesis §5.5): the PA swimmer of `swimmer_phototaxis.yaml`
 //! (driven by commands) is steered toward a target x by moving the secondary light spot
-//! to the wing on the target's side; beside it, the same swimmer with the spot kept on
-//! the +x wing, where the scene starts it.
+//! to the end that turns its swim direction toward the target (`plan::phototaxis`);
+//! beside it, the same swimmer left alone, its spot fixed on the +x wing as the scene
+//! puts it.
 //!
 //! `cargo run --release --example swimmer_phototaxis [-- OUT_DIR]` (default
 //! `target/planning`): writes `phototaxis.csv` and `phototaxis.svg`, prints the x error.
@@ -9,7 +10,7 @@
 mod common;
 
 use gelsim::plan::phototaxis::{PhototaxisSettings, Sample, steer};
-use gelsim::sim::lockstep::LocalSim;
+use gelsim::sim::lockstep::{Advance, LocalSim, Lockstep};
 use plotters::prelude::*;
 
 /// Target x, m: on the side opposite the scene's lit wing, so the light must be moved.
@@ -37,8 +38,24 @@ fn main() {
         .unwrap()
     };
     let steered = run(TARGET_X_M, "steered");
-    // A target far out on +x keeps the spot on the +x wing throughout.
-    let fixed = run(f64::INFINITY, "spot kept on +x");
+    // Beside it, the scene as shipped: the spot stays where the scene puts it.
+    let scene_spot_x_m = secondary
+        .and_then(|l| l.spot.as_ref())
+        .map_or(0.0, |s| s.center_m[0]);
+    let mut left_alone = start.clone();
+    let periods = (settings.duration_s / settings.period_s).round() as usize;
+    let fixed: Vec<Sample> = (0..periods)
+        .map(|_| {
+            let o = left_alone
+                .step(&[], Advance::Duration(settings.period_s))
+                .unwrap();
+            Sample {
+                time_s: o.time_s,
+                centroid_m: o.centroid_m,
+                spot_x_m: scene_spot_x_m,
+            }
+        })
+        .collect();
     let wall_s = wall.elapsed().as_secs_f64();
     common::write_csv(
         &out.join("phototaxis.csv"),
@@ -65,7 +82,7 @@ fn main() {
         .sum::<f64>()
         / tail.len() as f64;
     println!(
-        "after {:.0} s: steered x = {:+.2} mm (target {:+.2} mm), spot kept on the +x wing: x = {:+.2} mm; the steered swimmer rose {:.1} mm",
+        "after {:.0} s: steered x = {:+.2} mm (target {:+.2} mm), left alone (spot fixed on the +x wing): x = {:+.2} mm; the steered swimmer rose {:.1} mm",
         settings.duration_s,
         1e3 * s[0],
         1e3 * TARGET_X_M,
@@ -126,7 +143,7 @@ fn plot(path: &std::path::Path, steered: &[Sample], fixed: &[Sample]) {
                 .collect(),
         ),
         (
-            "spot kept on +x wing: centroid x",
+            "left alone (spot fixed on +x wing): centroid x",
             RED,
             fixed.iter().map(|s| (s.time_s, x_mm(s))).collect(),
         ),

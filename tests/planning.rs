@@ -6,6 +6,7 @@
 use gelsim::plan::cem::{CemSettings, optimise};
 use gelsim::plan::gait::Gait;
 use gelsim::plan::path::distance;
+use gelsim::plan::phototaxis::{PhototaxisSettings, steer};
 use gelsim::plan::rollout::{Parallel, Plan, Rollouts, Segment, Serial};
 use gelsim::plan::walker_goal::WalkerGoal;
 use gelsim::plan::waypoints::{Sample, WALKER_COURSE_M, WaypointSettings, follow};
@@ -168,4 +169,40 @@ fn waypoint_controller_walks_the_example_course() {
             .map_or([0.0; 2], |s| s.position_m);
         assert!(distance(p, *w) <= settings.reach_radius_m, "{p:?} vs {w:?}");
     }
+}
+
+/// The phototaxis controller (thesis §5.5) on the shipped `swimmer_phototaxis` scene,
+/// toward x = −4 mm, the side opposite the scene's lit wing: over the second half of its
+/// 60 s the swimmer stays on average within the 5 mm band in which the wanted tilt is
+/// proportional to the distance (beyond it the controller asks for its largest tilt),
+/// while the swimmer left alone drifts out of that band toward its spot.
+#[test]
+fn phototaxis_controller_keeps_the_swimmer_near_its_target() {
+    const TARGET_X_M: f64 = -4e-3;
+    let scene =
+        Scene::from_yaml_str(include_str!("../launch_configs/swimmer_phototaxis.yaml")).unwrap();
+    let secondary = scene.lights.iter().find(|l| l.name == "secondary").unwrap();
+    let settings = PhototaxisSettings::following(secondary).unwrap();
+    let start = LocalSim::new(Simulation::from_scene_for(&scene, Drive::Commanded).unwrap());
+    let samples = steer(&mut start.clone(), TARGET_X_M, &settings, |_| {}).unwrap();
+    let tail = &samples[samples.len() / 2..];
+    let mean_error_m = tail
+        .iter()
+        .map(|s| (s.centroid_m[0] - TARGET_X_M).abs())
+        .sum::<f64>()
+        / tail.len() as f64;
+    let band_m = settings.max_tilt_rad / settings.tilt_per_m;
+    let mut alone = start.clone();
+    let left = alone
+        .step(&[], Advance::Duration(settings.duration_s))
+        .unwrap()
+        .centroid_m[0];
+    println!(
+        "phototaxis: mean |x − target| {:.2} mm over the second half (band {:.1} mm); left alone x = {:+.2} mm",
+        1e3 * mean_error_m,
+        1e3 * band_m,
+        1e3 * left
+    );
+    assert!(mean_error_m < band_m, "{mean_error_m} m");
+    assert!((left - TARGET_X_M).abs() > band_m, "left alone: {left} m");
 }

@@ -1,10 +1,13 @@
-//! Steering the swimmer by moving its secondary light (thesis §5.5): the spot sits on the
-//! wing on the target's side, and the swimmer drifts toward the lit, stiffer wing. The
-//! spot follows the body, re-placed every control period; the side is chosen for where
-//! the swimmer will be a lead time ahead, since the wings answer with the swelling lag.
+//! Steering the swimmer by moving its secondary light (thesis §5.5). The lit wing
+//! stiffens and thrusts less, so the swimmer turns: its swim direction (the normal of its
+//! chord, +z when level) tilts toward the lit end, and it then swims that way (fig. 5.7b:
+//! it "steers towards the light"). Every control period the spot goes on the end that
+//! turns the swim direction toward the tilt wanted, which leans toward the target x in
+//! proportion to the distance left, up to a largest tilt.
 
 use crate::scene::{Command, Light, Spot};
 use crate::sim::lockstep::{Advance, Lockstep};
+use crate::sim::observation::PieceState;
 
 /// The moving light and how often it is re-placed.
 #[derive(Debug, Clone, PartialEq)]
@@ -15,33 +18,34 @@ pub struct PhototaxisSettings {
     pub direction: [f64; 3],
     /// Intensity, W/m².
     pub intensity_w_per_m2: f64,
-    /// Distance of the spot centre from the centroid along x, m.
-    pub offset_m: f64,
     /// Spot radius, m.
     pub radius_m: f64,
     /// Time between placements, s.
     pub period_s: f64,
-    /// Look-ahead: the side is chosen for x + (velocity along x) × lead, s.
-    pub lead_s: f64,
+    /// Tilt of the swim direction wanted per metre of distance to the target, rad/m.
+    pub tilt_per_m: f64,
+    /// Largest tilt wanted, rad.
+    pub max_tilt_rad: f64,
     /// Run length, s.
     pub duration_s: f64,
 }
 
 impl PhototaxisSettings {
-    /// Move the scene's spot light `light` (its name, direction, intensity, radius, and
-    /// the distance of its centre from the body's centre, which starts at x = 0),
-    /// re-placed every 2 s (two field cycles of the shipped swimmer), looking ahead by the
-    /// `pa` swelling time τ_sw = 15 s, for 60 s. `None` for a light without a spot.
+    /// Move the scene's spot light `light` (its name, direction, intensity and radius),
+    /// re-placed every 2 s (two field cycles of the shipped swimmer), wanting a tilt of
+    /// 30° at 5 mm or more from the target and proportionally less closer in, for 60 s.
+    /// `None` for a light without a spot.
     pub fn following(light: &Light) -> Option<Self> {
         let spot = light.spot.as_ref()?;
+        let max_tilt_rad = 30f64.to_radians();
         Some(PhototaxisSettings {
             light: light.name.clone(),
             direction: light.direction,
             intensity_w_per_m2: light.intensity_w_per_m2(),
-            offset_m: spot.center_m[0].abs(),
             radius_m: spot.radius_m,
             period_s: 2.0,
-            lead_s: 15.0,
+            tilt_per_m: max_tilt_rad / 5e-3,
+            max_tilt_rad,
             duration_s: 60.0,
         })
     }
@@ -68,22 +72,28 @@ pub fn steer<L: Lockstep>(
     let s = settings;
     let mut obs = sim.step(&[], Advance::Steps(0))?;
     let mut samples = Vec::new();
-    let mut velocity_m_per_s = 0.0;
     while obs.time_s + 0.5 * s.period_s < s.duration_s {
         let x = obs.centroid_m[0];
-        let ahead = x + velocity_m_per_s * s.lead_s;
-        let spot_x_m = x + s.offset_m.copysign(target_x_m - ahead);
+        let wanted = (s.tilt_per_m * (target_x_m - x)).clamp(-s.max_tilt_rad, s.max_tilt_rad);
+        let n = obs.pieces.len();
+        // Lighting the last end tilts the swim direction toward +x (more tilt).
+        let lit = if wanted > tilt_rad(&obs.pieces) {
+            &obs.pieces[n / 2..]
+        } else {
+            &obs.pieces[..n / 2]
+        };
+        let mean = |k: usize| lit.iter().map(|p| p.position_m[k]).sum::<f64>() / lit.len() as f64;
+        let spot_x_m = mean(0);
         let light = Light::new(
             s.light.clone(),
             s.direction,
             s.intensity_w_per_m2,
             Some(Spot {
-                center_m: [spot_x_m, obs.centroid_m[1]],
+                center_m: [spot_x_m, mean(1)],
                 radius_m: s.radius_m,
             }),
         );
         obs = sim.step(&[Command::Light(light)], Advance::Duration(s.period_s))?;
-        velocity_m_per_s = (obs.centroid_m[0] - x) / s.period_s;
         let sample = Sample {
             time_s: obs.time_s,
             centroid_m: obs.centroid_m,
@@ -93,4 +103,35 @@ pub fn steer<L: Lockstep>(
         samples.push(sample);
     }
     Ok(samples)
+}
+
+/// Tilt of the strip's swim direction in the x–z plane, rad from +z toward +x: the normal
+/// of the chord from its first piece to its last (+z for a level strip, chord along +x).
+pub fn tilt_rad(pieces: &[PieceState]) -> f64 {
+    let (Some(a), Some(b)) = (pieces.first(), pieces.last()) else {
+        return 0.0;
+    };
+    let chord_rad = (b.position_m[2] - a.position_m[2]).atan2(b.position_m[0] - a.position_m[0]);
+    -chord_rad
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn strip(ends: [[f64; 2]; 2]) -> Vec<PieceState> {
+        let piece = |[x, z]: [f64; 2]| PieceState {
+            position_m: [x, 0.0, z],
+            orientation_xyzw: [0.0, 0.0, 0.0, 1.0],
+        };
+        ends.into_iter().map(piece).collect()
+    }
+
+    #[test]
+    fn tilt_is_the_chord_normal_from_z_toward_x() {
+        assert_eq!(tilt_rad(&strip([[-1.0, 0.0], [1.0, 0.0]])), 0.0);
+        // Last end down by as much as it is out: the swim direction leans 45° toward +x.
+        let t = tilt_rad(&strip([[-1.0, 1.0], [1.0, -1.0]]));
+        assert!((t - std::f64::consts::FRAC_PI_4).abs() < 1e-15, "{t}");
+    }
 }
