@@ -3,7 +3,7 @@
 //! three magnetizations, which shows what the `sp1_walker` calibration trades (a walker
 //! that lifts its feet walks at the thesis's speeds but flips over at low frequency).
 //!
-//! `cargo run --release --example thesis_table` (about a minute on two cores). Every row
+//! `cargo run --release --example thesis_table` (about two minutes on two cores). Every row
 //! runs a shipped scene from `launch_configs/`, edited only where the row says.
 
 use gelsim::scene::Scene;
@@ -149,8 +149,8 @@ const INCLINE_RUNS: [(&str, f64); 4] = [
     ("walker_incline_down", 192.0),
 ];
 
-/// Light exposures of the SP2 walker's rows, s: its bend peaks at ≈ 450 s, its legs are
-/// flat again by ≈ 1800 s and its arms by ≈ 3000 s.
+/// Pre-exposures of the SP2 walker's rows, s (lit in its rest pose placed on the floor):
+/// its bend peaks at ≈ 450 s, its legs are flat again by ≈ 1800 s and its arms by ≈ 3000 s.
 const SP2_EXPOSURES_S: [f64; 6] = [300.0, 600.0, 1200.0, 1800.0, 2400.0, 3000.0];
 
 /// The SP2 walker after `exposure_s` of its light (scene lit from t = 0).
@@ -160,6 +160,41 @@ fn sp2_after(exposure_s: f64) -> Scene {
         format!("duration_s: 3600\ninitial: {{pre_exposure_s: {exposure_s}}}"),
     );
     scene("walker_sp2_transient", &[edit])
+}
+
+/// Windows of the SP2 walker's full run (the scene as shipped: flat, lit from t = 0), s.
+const SP2_WINDOWS_S: [(f64, f64); 3] = [(0.0, 300.0), (300.0, 900.0), (900.0, 1800.0)];
+
+/// Mean velocity along x of the shipped SP2 scene over each of [`SP2_WINDOWS_S`], m/s.
+fn sp2_lit_from_flat() -> Vec<f64> {
+    let mut sim = Simulation::from_scene(&scene("walker_sp2_transient", &[])).unwrap();
+    SP2_WINDOWS_S
+        .iter()
+        .map(|(from, to)| {
+            sim.run_until(*from, |_| {}).unwrap();
+            let a = sim.observe().centroid_m[0];
+            sim.run_until(*to, |_| {}).unwrap();
+            (sim.observe().centroid_m[0] - a) / (to - from)
+        })
+        .collect()
+}
+
+/// The SP2 walker started from its 300 s rest shape and lit on: mean velocity along x over
+/// the next 2400 s of its run, m/s, and the largest tilt of its hub from the vertical
+/// over the last 600 s (sampled every 5 s), degrees.
+fn sp2_lit_on_from_300_s() -> (f64, f64) {
+    let mut sim = Simulation::from_scene(&sp2_after(300.0)).unwrap();
+    let a = sim.observe().centroid_m[0];
+    let mut tilt_deg: f64 = 0.0;
+    for k in 1..=480 {
+        sim.run_until(5.0 * k as f64, |_| {}).unwrap();
+        if k > 360 {
+            let [x, y, z, w] = sim.observe().orientation_xyzw;
+            let n = UnitQuaternion::from_quaternion(Quaternion::new(w, x, y, z)) * Vector3::z();
+            tilt_deg = tilt_deg.max(n.z.clamp(-1.0, 1.0).acos().to_degrees());
+        }
+    }
+    ((sim.observe().centroid_m[0] - a) / 2400.0, tilt_deg)
 }
 
 /// Walker magnetizations of the second table, A/m: the preset's and two above it.
@@ -212,8 +247,10 @@ fn main() {
             .collect();
         jobs.into_iter().map(|j| j.join().unwrap()).collect()
     });
-    let (dark, inclines, sp2, turns, swim) = thread::scope(|s| {
+    let (dark, inclines, sp2, sp2_full, sp2_on, turns, swim) = thread::scope(|s| {
         let dark = s.spawn(|| walker_velocity(&scene("walker_floor_dark", &[])));
+        let sp2_full = s.spawn(sp2_lit_from_flat);
+        let sp2_on = s.spawn(sp2_lit_on_from_300_s);
         let sp2: Vec<_> = SP2_EXPOSURES_S
             .iter()
             .map(|t| s.spawn(move || walker_velocity(&sp2_after(*t))))
@@ -249,6 +286,8 @@ fn main() {
             sp2.into_iter()
                 .map(|j| j.join().unwrap())
                 .collect::<Vec<_>>(),
+            sp2_full.join().unwrap(),
+            sp2_on.join().unwrap(),
             turns.join().unwrap(),
             swim.join().unwrap(),
         )
@@ -287,8 +326,19 @@ fn main() {
     }
     for (t, v) in SP2_EXPOSURES_S.iter().zip(&sp2) {
         println!(
-            "| SP2 walker after {t} s of 23.5 mW/cm² (`walker_sp2_transient`) | {} mm/s | walks, then gradually loses its walking ability under continued light (fig. 4.4D) |",
+            "| SP2 walker pre-exposed {t} s to 23.5 mW/cm² in its rest pose (`walker_sp2_transient`) | {} mm/s | walks, then gradually loses its walking ability under continued light (fig. 4.4D) |",
             mm_s(v[0])
+        );
+    }
+    println!(
+        "| SP2 walker from its 300 s rest shape, lit on for 2400 s more (`walker_sp2_transient`) | {} mm/s (hub tilted up to {:.0}° over the last 600 s) | loses its walking ability under continued light (fig. 4.4D) |",
+        mm_s(sp2_on.0),
+        sp2_on.1
+    );
+    for ((from, to), v) in SP2_WINDOWS_S.iter().zip(&sp2_full) {
+        println!(
+            "| SP2 walker as shipped (flat, lit from t = 0), {from}–{to} s (`walker_sp2_transient`) | {} mm/s | bends, walks, then loses its walking ability (fig. 4.4B–D) |",
+            mm_s(*v)
         );
     }
     println!(

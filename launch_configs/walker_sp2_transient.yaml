@@ -1,10 +1,16 @@
 # The transient SP2 walker of thesis §4.6 (fig. 4.4 B–D): starts flat and dark, lit from
-# below at 23.5 mW/cm² from t = 0. It bends and walks while the bleaching front is shallow,
-# then light bleaches through the sheet, the gradient disappears, it flattens and loses its
-# gait under continued light. The legs are flat again by ≈ 1800 s; the arms, whose wires
-# lie across them and which so curl ≈ 3.7× more (eq. 4.2), turn their outer pieces away
-# from the light, bleach last and keep a slowing gait until ≈ 2700 s. 60 minutes of sim
-# time.
+# below at 23.5 mW/cm² from t = 0, 60 minutes of sim time. The thesis's sample bends up,
+# walks, then flattens and loses its gait under continued light. This model does not
+# reproduce that in the full run (the thesis table, `cargo run --release --example
+# thesis_table`): the flat sheet is held on the floor by the water film under it (the
+# squeeze film that keeps the dark walker still) while its rest bend builds, then pops
+# up at ≈ 290 s, and what it does next depends on last details (as shipped it lands
+# upside down and stays put; with the floor's friction at 0.5 instead of 5 it lands upright
+# and walks). Pre-exposed in its
+# rest pose instead (`initial: pre_exposure_s`), the bleaching does what the thesis
+# describes: 1.2 mm/s after 300 s, 0.49 after 1800 s, none after 3000 s (the legs are
+# flat again by ≈ 1800 s; the arms, whose wires lie across them and which so curl ≈ 3.7×
+# more, eq. 4.2, turn their outer pieces away from the light and bleach last).
 name: transient SP2 walker
 description: "SP2 cross walker in water under 23.5 mW/cm^2 from below: bends, walks, flattens"
 duration_s: 3600

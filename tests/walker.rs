@@ -263,12 +263,14 @@ fn light_off_flattens_the_walker_and_stops_it() {
 
 /// The SP2 gel bleaches through under continued light (thesis fig. 4.4 B–D): the rest
 /// curvature of its legs peaks and then falls as the hydrophobicity gradient disappears,
-/// and the walker gradually loses its walking ability: it walks at the peak, slower once
-/// its legs are flat, and not at all once its arms are flat too. (The arms, curled ≈ 3.7×
-/// more by the wires across them, turn their outer pieces away from the light and bleach
-/// last: flat by ≈ 3000 s. The speeds are printed for the README.)
+/// and the walker gradually loses its walking ability. Tested on walkers pre-exposed in
+/// their rest pose for longer and longer: one walks at the peak, slower once its legs
+/// are flat, and not at all once its arms are flat too. (The arms, curled ≈ 3.7× more by
+/// the wires across them, turn their outer pieces away from the light and bleach last:
+/// flat by ≈ 3000 s. The full run of the scene, lit from flat on the floor, does not do
+/// this; see its header and the README. The speeds are printed for the README.)
 #[test]
-fn sp2_walker_walks_then_loses_its_gait_under_continued_light() {
+fn sp2_walker_pre_exposed_longer_walks_slower_then_not_at_all() {
     let after = |exposure_s: f64| {
         scene(
             "walker_sp2_transient",
