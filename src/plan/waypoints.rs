@@ -1,5 +1,6 @@
 //! Closed-loop waypoint following for the walker: when the heading is off the bearing to
 //! the next waypoint by more than a threshold it turns (steering bias, thesis fig. 4.3),
+//! unless walking on along the heading would already pass within the reach radius;
 //! otherwise it walks toward the waypoint; decisions fall on whole field periods.
 
 use super::gait::{Gait, wrap_angle};
@@ -19,7 +20,8 @@ pub struct WaypointSettings {
     pub gait: Gait,
     /// A waypoint counts as reached when the centroid is this close, m.
     pub reach_radius_m: f64,
-    /// Heading error above which the walker turns instead of walking, rad.
+    /// Heading error above which the walker turns instead of walking (unless walking on
+    /// would pass within the reach radius), rad.
     pub turn_threshold_rad: f64,
     /// Largest heading change commanded by one turn, rad.
     pub max_turn_rad: f64,
@@ -96,11 +98,22 @@ pub fn follow<L: Lockstep>(
         }
         let bearing = (goal[1] - here[1]).atan2(goal[0] - here[0]);
         let error = wrap_angle(bearing - obs.heading_rad);
-        let (action, command, periods) = if error.abs() > s.turn_threshold_rad {
+        // Near the waypoint the bearing swings with every sideways step of the turns, so a
+        // heading that would pass within the reach radius anyway is walked on.
+        let passes =
+            error.cos() > 0.0 && distance(here, goal) * error.sin().abs() < s.reach_radius_m;
+        let (action, command, periods) = if error.abs() > s.turn_threshold_rad && !passes {
             let heading = obs.heading_rad + error.clamp(-s.max_turn_rad, s.max_turn_rad);
             (Action::Turn, s.gait.turn(heading), s.turn_periods)
         } else {
-            (Action::Walk, s.gait.walk(bearing), s.walk_periods)
+            // Walking on along the heading where that is what passes (a field far off the
+            // body would tumble it), else along the bearing.
+            let along = if error.abs() > s.turn_threshold_rad {
+                obs.heading_rad
+            } else {
+                bearing
+            };
+            (Action::Walk, s.gait.walk(along), s.walk_periods)
         };
         for k in 0..periods {
             let commands = if k == 0 {
