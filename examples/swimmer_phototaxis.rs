@@ -9,7 +9,7 @@
 
 mod common;
 
-use gelsim::plan::phototaxis::{PhototaxisSettings, Sample, steer};
+use gelsim::plan::phototaxis::{PhototaxisSettings, Sample, second_half_mean_error_m, steer};
 use gelsim::sim::lockstep::{Advance, LocalSim, Lockstep};
 use plotters::prelude::*;
 
@@ -75,12 +75,7 @@ fn main() {
     plot(&out.join("phototaxis.svg"), &steered, &fixed);
     let last = |r: &[Sample]| r.last().expect("samples").centroid_m;
     let (s, f) = (last(&steered), last(&fixed));
-    let tail = &steered[steered.len() / 2..];
-    let mean_error = tail
-        .iter()
-        .map(|s| (s.centroid_m[0] - TARGET_X_M).abs())
-        .sum::<f64>()
-        / tail.len() as f64;
+    let mean_error = second_half_mean_error_m(&steered, TARGET_X_M);
     println!(
         "after {:.0} s: steered x = {:+.2} mm (target {:+.2} mm), left alone (spot fixed on the +x wing): x = {:+.2} mm; the steered swimmer rose {:.1} mm",
         settings.duration_s,

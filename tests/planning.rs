@@ -6,7 +6,7 @@
 use gelsim::plan::cem::{CemSettings, optimise};
 use gelsim::plan::gait::Gait;
 use gelsim::plan::path::distance;
-use gelsim::plan::phototaxis::{PhototaxisSettings, steer};
+use gelsim::plan::phototaxis::{PhototaxisSettings, second_half_mean_error_m, steer};
 use gelsim::plan::rollout::{Parallel, Plan, Rollouts, Segment, Serial};
 use gelsim::plan::walker_goal::WalkerGoal;
 use gelsim::plan::waypoints::{Sample, WALKER_COURSE_M, WaypointSettings, follow};
@@ -183,12 +183,7 @@ fn phototaxis_controller_keeps_the_swimmer_near_its_target() {
     let settings = PhototaxisSettings::following(secondary).unwrap();
     let start = LocalSim::new(Simulation::from_scene_for(&scene, Drive::Commanded).unwrap());
     let samples = steer(&mut start.clone(), TARGET_X_M, &settings, |_| {}).unwrap();
-    let tail = &samples[samples.len() / 2..];
-    let mean_error_m = tail
-        .iter()
-        .map(|s| (s.centroid_m[0] - TARGET_X_M).abs())
-        .sum::<f64>()
-        / tail.len() as f64;
+    let mean_error_m = second_half_mean_error_m(&samples, TARGET_X_M);
     let band_m = settings.max_tilt_rad / settings.tilt_per_m;
     let mut alone = start.clone();
     let left = alone

@@ -354,7 +354,12 @@ impl Stepper {
         settings: &NewtonSettings,
     ) -> StepStats {
         let touching = loads.contact.is_some_and(|c| !c.points.is_empty());
-        let pressing = pressing_pairs(loads);
+        // Only BDF2 compares them (backward Euler keeps no history).
+        let pressing = if self.scheme == Scheme::Bdf2 {
+            pressing_pairs(loads)
+        } else {
+            Vec::new()
+        };
         let previous = self.previous.take();
         let history = previous.as_ref().filter(|p| {
             self.scheme == Scheme::Bdf2

@@ -76,11 +76,12 @@ pub fn steer<L: Lockstep>(
         let x = obs.centroid_m[0];
         let wanted = (s.tilt_per_m * (target_x_m - x)).clamp(-s.max_tilt_rad, s.max_tilt_rad);
         let n = obs.pieces.len();
-        // Lighting the last end tilts the swim direction toward +x (more tilt).
+        // Lighting the last end tilts the swim direction toward +x (more tilt). With an
+        // odd count both halves hold the middle piece, so neither is empty.
         let lit = if wanted > tilt_rad(&obs.pieces) {
             &obs.pieces[n / 2..]
         } else {
-            &obs.pieces[..n / 2]
+            &obs.pieces[..n.div_ceil(2)]
         };
         let mean = |k: usize| lit.iter().map(|p| p.position_m[k]).sum::<f64>() / lit.len() as f64;
         let spot_x_m = mean(0);
@@ -103,6 +104,16 @@ pub fn steer<L: Lockstep>(
         samples.push(sample);
     }
     Ok(samples)
+}
+
+/// Mean distance of the centroid from `target_x_m` along x over the second half of
+/// `samples`, m (how well a steered run holds its target once it got there).
+pub fn second_half_mean_error_m(samples: &[Sample], target_x_m: f64) -> f64 {
+    let tail = &samples[samples.len() / 2..];
+    tail.iter()
+        .map(|s| (s.centroid_m[0] - target_x_m).abs())
+        .sum::<f64>()
+        / tail.len() as f64
 }
 
 /// Tilt of the strip's swim direction in the x–z plane, rad from +z toward +x: the normal

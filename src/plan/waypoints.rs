@@ -102,13 +102,14 @@ pub fn follow<L: Lockstep>(
         // heading that would pass within the reach radius anyway is walked on.
         let passes =
             error.cos() > 0.0 && distance(here, goal) * error.sin().abs() < s.reach_radius_m;
-        let (action, command, periods) = if error.abs() > s.turn_threshold_rad && !passes {
+        let off_bearing = error.abs() > s.turn_threshold_rad;
+        let (action, command, periods) = if off_bearing && !passes {
             let heading = obs.heading_rad + error.clamp(-s.max_turn_rad, s.max_turn_rad);
             (Action::Turn, s.gait.turn(heading), s.turn_periods)
         } else {
-            // Walking on along the heading where that is what passes (a field far off the
-            // body would tumble it), else along the bearing.
-            let along = if error.abs() > s.turn_threshold_rad {
+            // Off the bearing but passing: walk on along the heading (a field far off the
+            // body would tumble it); otherwise along the bearing.
+            let along = if off_bearing {
                 obs.heading_rad
             } else {
                 bearing
