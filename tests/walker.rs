@@ -261,60 +261,45 @@ fn light_off_flattens_the_walker_and_stops_it() {
     assert!(moved.abs() < 1e-3 * BODY_LENGTH_M * 20.0 * FIELD_HZ);
 }
 
-/// The SP2 gel bleaches through under continued light (thesis fig. 4.4 B–D): the rest
-/// curvature of its legs peaks and then falls as the hydrophobicity gradient disappears,
-/// and the walker gradually loses its walking ability. Tested on walkers pre-exposed in
-/// their rest pose for longer and longer: one walks at the peak, slower once its legs
-/// are flat, and not at all once its arms are flat too. (The arms, curled ≈ 3.7× more by
-/// the wires across them, turn their outer pieces away from the light and bleach last:
-/// flat by ≈ 3000 s. The full run of the scene, lit from flat on the floor, does not do
-/// this; see its header and the README. The speeds are printed for the README.)
+/// The SP2 walker of the shipped scene, lit from flat on the floor (thesis fig. 4.4 B–D):
+/// it bends, rises off the floor (the water its lit bottom face gives off opens the
+/// squeeze film under it), walks, and loses its walking ability under continued light as
+/// the gel bleaches through and its rest curvature peaks and falls. The speeds are printed
+/// for the README.
 #[test]
-fn sp2_walker_pre_exposed_longer_walks_slower_then_not_at_all() {
-    let after = |exposure_s: f64| {
-        scene(
-            "walker_sp2_transient",
-            &[(
-                "duration_s: 3600",
-                &format!("duration_s: 3600\ninitial: {{pre_exposure_s: {exposure_s}}}"),
-            )],
-        )
-    };
-    let curvature = |s: &Scene| {
-        Simulation::from_scene(s).unwrap().rest_shapes()[1]
-            .curvature_per_m
-            .abs()
-    };
-    let (peak, late) = (curvature(&after(600.0)), curvature(&after(1800.0)));
-    eprintln!("SP2 leg rest curvature: {peak:.0} 1/m at 600 s, {late:.0} 1/m at 1800 s");
-    assert!(late < 0.25 * peak, "legs flatten: {late} vs {peak}");
-    let [early, legs_flat, all_flat] = std::thread::scope(|s| {
-        [600.0, 1800.0, 3600.0]
-            .map(|exposure| s.spawn(move || run(&after(exposure), 30.0).speed_x(SETTLE_S)))
-            .map(|job| job.join().unwrap())
-    });
-    for (exposure, v) in [600, 1800, 3600].iter().zip([early, legs_flat, all_flat]) {
-        eprintln!(
-            "SP2 walker after {exposure} s of light: {:.2} µm/s",
-            1e6 * v
-        );
+fn sp2_walker_lit_from_flat_walks_then_loses_its_gait() {
+    let mut sim = Simulation::from_scene(&scene("walker_sp2_transient", &[])).unwrap();
+    let (mut peak_curvature, mut x_at) = (0.0_f64, Vec::new());
+    let marks = [900.0, 2100.0, 2700.0];
+    for mark in marks {
+        sim.run_until(mark, |sim| {
+            peak_curvature = peak_curvature.max(sim.rest_shapes()[1].curvature_per_m.abs());
+        })
+        .unwrap();
+        x_at.push(sim.observe().centroid_m[0]);
     }
-    // It walks at the peak (at least the 0.5 mm in 20 s the lit SP1 test asks for) and
-    // loses speed as it flattens...
-    assert!(
-        early * (30.0 - SETTLE_S) > 0.5e-3,
-        "walks at the peak: {early} m/s"
+    let late_curvature = sim.rest_shapes()[1].curvature_per_m.abs();
+    let walking = x_at[0] / marks[0];
+    let stopped = (x_at[2] - x_at[1]) / (marks[2] - marks[1]);
+    eprintln!(
+        "SP2 lit from flat: {:.3} mm/s over 0–900 s, {:.4} mm/s over 2100–2700 s; leg rest \
+         curvature peaks at {peak_curvature:.0} 1/m, {late_curvature:.0} 1/m at 2700 s",
+        1e3 * walking,
+        1e3 * stopped
     );
+    // The legs bleach through: the bend that made the gait is mostly gone.
     assert!(
-        legs_flat < early,
-        "slows as its legs flatten: {legs_flat} vs {early} m/s"
+        late_curvature < 0.25 * peak_curvature,
+        "legs flatten: {late_curvature} vs {peak_curvature}"
     );
-    // ...until, flat, it makes no more progress than the dark walker: below 1e-3 body
-    // lengths per field cycle.
-    let per_cycle = all_flat.abs() / FIELD_HZ;
+    // It walks (at least the 0.5 mm in 20 s the lit SP1 test asks for)...
+    assert!(walking * 20.0 > 0.5e-3, "walks: {walking} m/s");
+    // ...then makes no more progress than the dark walker: below 1e-3 body lengths per
+    // field cycle.
+    let per_cycle = stopped.abs() / FIELD_HZ;
     assert!(
         per_cycle < 1e-3 * BODY_LENGTH_M,
-        "still walks after 3600 s: {per_cycle} m per cycle"
+        "still walks after 2100 s: {per_cycle} m per cycle"
     );
 }
 

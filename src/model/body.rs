@@ -32,7 +32,8 @@ pub struct Segment {
     pub axial_modulus_pa: f64,
     /// Shear modulus, Pa.
     pub shear_modulus_pa: f64,
-    /// Whether light changes this piece (false for the rigid hub).
+    /// Whether light changes this piece's rest shape (false for the rigid hub, whose
+    /// light sets only the water it gives off, [`super::expelled_water`]).
     pub photoactive: bool,
     /// cos² of the angle between the piece's x axis and the nanowires (1: along them),
     /// which sets the swelling strain along the piece (eq. 4.2, [`FreeSwellingStrains`]).

@@ -472,6 +472,7 @@ impl CollisionWorld {
                         friction,
                         lagged_normal_force_n: 0.0,
                         squeeze_n_s_per_m: 0.0,
+                        film_inflow_m_per_s: 0.0,
                     };
                     let gap = point.gap_m(&config.position_m, &config.orientation);
                     point.lagged_normal_force_n = law.stiffness_n_per_m * (-gap).max(0.0);

@@ -13,8 +13,12 @@
 //!   dissipation μ N⁰ h_ε(|u|) with N⁰ the normal force at the step start (lagged, as in
 //!   incremental-potential contact) and h_ε the Huber function with ε = v_slip·dt: a
 //!   sticking point creeps at most at v_slip·|fₜ|/(μN), so the thesis's no-slip legs
-//!   (§4.5.1) are approached as v_slip → 0.
+//!   (§4.5.1) are approached as v_slip → 0;
+//! - in a liquid, the squeeze film's dissipation ½ c (Δg − q dt)²/dt with c from
+//!   [`super::squeeze_film`] frozen at the step start and q the water the gel faces pour
+//!   into the film ([`super::expelled_water`]).
 
+use super::expelled_water::PerFace;
 use super::so3::skew;
 use nalgebra::{Matrix3, Matrix6, UnitQuaternion, Vector3, Vector6};
 
@@ -61,6 +65,10 @@ pub struct ContactPoint {
     /// Squeeze-film damping of the normal gap rate at this point, N·s/m (0 when dry;
     /// frozen at the step start, [`super::squeeze_film`]).
     pub squeeze_n_s_per_m: f64,
+    /// Water the gel faces on either side pour into that film, m/s (negative while they
+    /// take it up, [`super::expelled_water`]): the film resists the gap opening faster or
+    /// slower than this, −c (ġ − inflow), not ġ itself.
+    pub film_inflow_m_per_s: f64,
 }
 
 /// Energy and per-piece derivatives of one contact at a trial pose.
@@ -109,6 +117,38 @@ impl ContactPoint {
                 world_point(&config.position_m, &config.orientation, index, &local_m).0
             }
         }
+    }
+
+    /// Water poured into the film at this contact, m/s, given each piece's rate
+    /// `water_rate_m_per_s` per face: that of piece a's face looking toward the partner
+    /// (the normal points from the partner to a), plus for a piece partner that of its
+    /// face looking back at a.
+    pub fn film_inflow_m_per_s(
+        &self,
+        orientation: &[UnitQuaternion<f64>],
+        water_rate_m_per_s: &[PerFace],
+    ) -> f64 {
+        let top_along_normal =
+            |piece: usize| (orientation[piece] * Vector3::z()).dot(&self.normal) > 0.0;
+        let rate = &water_rate_m_per_s[self.piece];
+        // a's top looks away from the partner: its bottom faces it.
+        let own = if top_along_normal(self.piece) {
+            rate.bottom
+        } else {
+            rate.top
+        };
+        let partner = match self.partner {
+            Partner::Fixed(_) => 0.0,
+            Partner::Piece { index, .. } => {
+                let rate = &water_rate_m_per_s[index];
+                if top_along_normal(index) {
+                    rate.top
+                } else {
+                    rate.bottom
+                }
+            }
+        };
+        own + partner
     }
 
     /// Normal gap at a pose, m (negative when interpenetrating).
@@ -166,9 +206,9 @@ impl ContactPoint {
             hess += k * n * n.transpose();
         }
         if self.squeeze_n_s_per_m > 0.0 {
-            // Dissipation ½ c (Δg)²/dt of the gap change over the step: the film force
-            // −c ġ, implicit.
-            let opening = n.dot(&((a - a0) - (b - b0)));
+            // Dissipation ½ c (Δg − q dt)²/dt of the gap change over the step beyond the
+            // water poured in: the film force −c (ġ − q), implicit.
+            let opening = n.dot(&((a - a0) - (b - b0))) - self.film_inflow_m_per_s * dt_s;
             let c = self.squeeze_n_s_per_m / dt_s;
             energy += 0.5 * c * opening * opening;
             force_grad += c * opening * n;
@@ -239,6 +279,7 @@ mod tests {
             friction: 2.0,
             lagged_normal_force_n: 0.3,
             squeeze_n_s_per_m: 0.02,
+            film_inflow_m_per_s: 0.0,
         }
     }
 
@@ -290,6 +331,64 @@ mod tests {
                 );
             }
         }
+    }
+
+    /// The film takes the water of the face that looks at the floor: the bottom face of
+    /// a piece lying face up, the top face once it is upside down; for two pieces, both
+    /// facing faces. At that inflow the film exerts no force on a gap opening as fast.
+    #[test]
+    fn film_takes_the_water_of_the_facing_faces() {
+        let rates = [
+            PerFace {
+                top: 1e-7,
+                bottom: 3e-7,
+            },
+            PerFace {
+                top: 5e-7,
+                bottom: 7e-7,
+            },
+        ];
+        let up = UnitQuaternion::identity();
+        let flipped =
+            UnitQuaternion::from_scaled_axis(Vector3::new(std::f64::consts::PI, 0.0, 0.0));
+        let floor = floor_contact(Vector3::zeros());
+        assert_eq!(floor.film_inflow_m_per_s(&[up, up], &rates), 3e-7);
+        assert_eq!(floor.film_inflow_m_per_s(&[flipped, up], &rates), 1e-7);
+        // Piece 0 lies on piece 1 (normal from 1 to 0): 0's bottom and 1's top meet.
+        let stacked = ContactPoint {
+            partner: Partner::Piece {
+                index: 1,
+                local_m: Vector3::zeros(),
+            },
+            ..floor
+        };
+        assert_eq!(stacked.film_inflow_m_per_s(&[up, up], &rates), 3e-7 + 5e-7);
+        assert_eq!(
+            stacked.film_inflow_m_per_s(&[up, flipped], &rates),
+            3e-7 + 7e-7
+        );
+        let law = ContactLaw {
+            stiffness_n_per_m: 50.0,
+            slip_speed_m_per_s: 1e-3,
+            film_viscosity_pa_s: Some(1e-3),
+        };
+        let dt = 0.01;
+        let poured = ContactPoint {
+            lagged_normal_force_n: 0.0,
+            film_inflow_m_per_s: 2e-5,
+            ..floor
+        };
+        let start = vec![Vector3::new(0.0, 0.0, 1e-4)];
+        let risen = vec![start[0] + Vector3::new(0.0, 0.0, 2e-5 * dt)];
+        let t = poured.evaluate(&law, &risen, &[up], &start, &[up], dt, true);
+        // Rounding of the opening (1e-4 + 2e-7 − 1e-4) only.
+        assert!(
+            t.grad_a.norm() < 1e-12 * poured.squeeze_n_s_per_m,
+            "{:?}",
+            t.grad_a
+        );
+        let still = poured.evaluate(&law, &start, &[up], &start, &[up], dt, true);
+        assert!(still.grad_a[2] < 0.0, "the poured film pushes the piece up");
     }
 
     /// A separated, unloaded contact contributes nothing.

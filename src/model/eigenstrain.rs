@@ -106,18 +106,24 @@ impl RestShapeState {
     pub fn relax_toward(&mut self, target: &SectionEigenstrain, dt: f64, tau_sw: f64) {
         debug_assert!(tau_sw > 0.0, "swelling time must be positive");
         let keep = (-dt / tau_sw).exp();
-        let relax = |x: &mut f64, x_star: f64| *x = x_star + (*x - x_star) * keep;
-        relax(&mut self.curvature_per_m, target.curvature_per_m);
-        relax(&mut self.axial_strain, target.axial_strain);
-        relax(
+        lag_toward(&mut self.curvature_per_m, target.curvature_per_m, keep);
+        lag_toward(&mut self.axial_strain, target.axial_strain, keep);
+        lag_toward(
             &mut self.bending_stiffness_factor,
             target.bending_stiffness_factor,
+            keep,
         );
-        relax(
+        lag_toward(
             &mut self.axial_stiffness_factor,
             target.axial_stiffness_factor,
+            keep,
         );
     }
+}
+
+/// One exact step of dx/dt = (x* − x)/τ_sw: x ← x* + (x − x*)·keep, keep = e^{−dt/τ_sw}.
+pub fn lag_toward(x: &mut f64, x_star: f64, keep: f64) {
+    *x = x_star + (*x - x_star) * keep;
 }
 
 #[cfg(test)]

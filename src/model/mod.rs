@@ -9,6 +9,7 @@ pub mod constants;
 pub mod contact;
 pub mod eigenstrain;
 pub mod elastic;
+pub mod expelled_water;
 pub mod field;
 pub mod fluid;
 pub mod integrator;

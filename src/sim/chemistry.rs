@@ -4,6 +4,7 @@
 
 use crate::model::body::Segment;
 use crate::model::eigenstrain::{RestShapeState, section_eigenstrain};
+use crate::model::expelled_water::{PerFace, free_swelling_water};
 use crate::model::integrator::Configuration;
 use crate::model::layers::LayerGrid;
 use crate::model::light::{LightSource, face_irradiance};
@@ -19,17 +20,26 @@ pub struct Chemistry {
     kinetics: PhotoKinetics,
     swelling: Option<SwellingLaw>,
     material: Material,
-    /// Column of each segment (`None` for the rigid hub).
-    columns: Vec<Option<PhotoColumn>>,
+    /// Column of each segment: the rigid hub's too, whose light sets only the water it
+    /// gives off, not its shape.
+    columns: Vec<PhotoColumn>,
+    /// Whether each segment's rest shape follows its column (false for the rigid hub).
+    reshapes: Vec<bool>,
     /// cos² of each segment's angle to the wires ([`crate::model::body::Segment`]).
     wire_alignment: Vec<f64>,
-    /// Rest shape of each segment.
+    /// Rest shape of each segment (flat for the hub).
     rest: Vec<RestShapeState>,
+    /// Water each segment has given off through each face, m per unit area
+    /// ([`crate::model::expelled_water`]); lags the chemistry by τ_sw as the rest shape does.
+    water_m: Vec<PerFace>,
+    /// Its mean rate over the last chemistry step, m/s (zero once the rest shape froze).
+    water_rate_m_per_s: Vec<PerFace>,
     /// Chemistry step, s.
     pub dt_s: f64,
     /// Sim time of the next chemistry update, s.
     next_s: f64,
     log_strain: Vec<f64>,
+    volumetric_strain: Vec<f64>,
     modulus: Vec<f64>,
     /// Sim time at which the rest shape froze, s (`None` while it still evolves).
     frozen_at_s: Option<f64>,
@@ -69,16 +79,17 @@ impl Chemistry {
             kinetics: PhotoKinetics::from_material(material),
             swelling: swelling.then(|| SwellingLaw::new(material)),
             material: material.clone(),
-            columns: segments
-                .iter()
-                .map(|s| s.photoactive.then(|| PhotoColumn::new(&grid)))
-                .collect(),
+            columns: segments.iter().map(|_| PhotoColumn::new(&grid)).collect(),
+            reshapes: segments.iter().map(|s| s.photoactive).collect(),
             wire_alignment: segments.iter().map(|s| s.wire_alignment).collect(),
             rest: vec![RestShapeState::flat(); segments.len()],
+            water_m: vec![PerFace::default(); segments.len()],
+            water_rate_m_per_s: vec![PerFace::default(); segments.len()],
             grid,
             dt_s,
             next_s: 0.0,
             log_strain: vec![0.0; layers],
+            volumetric_strain: vec![0.0; layers],
             modulus: vec![0.0; layers],
             frozen_at_s: None,
             frozen_normals: Vec::new(),
@@ -120,12 +131,15 @@ impl Chemistry {
         &self.rest
     }
 
-    /// Mean SP fraction of each segment's column (0 for the hub).
+    /// Rate at which each segment gives water off through each face, m/s (mean over the
+    /// last chemistry step; negative while it takes water up).
+    pub fn water_rate_m_per_s(&self) -> &[PerFace] {
+        &self.water_rate_m_per_s
+    }
+
+    /// Mean SP fraction of each segment's column.
     pub fn mean_sp(&self) -> Vec<f64> {
-        self.columns
-            .iter()
-            .map(|c| c.as_ref().map_or(0.0, |c| c.mean_sp(&self.grid)))
-            .collect()
+        self.columns.iter().map(|c| c.mean_sp(&self.grid)).collect()
     }
 
     /// Advance if the chemistry clock is due at sim time `t_s`. Returns true when the
@@ -152,6 +166,7 @@ impl Chemistry {
         if constant_light && largest_change < SETTLED_STRAIN * (1.0 - keep) {
             self.frozen_at_s = Some(t_s);
             self.frozen_normals = face_normals(config);
+            self.water_rate_m_per_s.fill(PerFace::default());
         }
         self.swelling.is_some()
     }
@@ -165,13 +180,13 @@ impl Chemistry {
     }
 
     /// One chemistry step with the lights at `t_s`; returns the largest change of a rest
-    /// strain (κ₀·h, ε̄₀, stiffness factors) over the step.
+    /// strain (κ₀·h, ε̄₀, stiffness factors, water given off per thickness) over the step.
     fn advance(&mut self, t_s: f64, lights: &[LightSource], config: &Configuration) -> f64 {
         let dt = self.dt_s;
         let h = self.grid.thickness_m();
+        let keep = (-dt / self.material.swelling_time_s).exp();
         let mut largest: f64 = 0.0;
         for (i, column) in self.columns.iter_mut().enumerate() {
-            let Some(column) = column else { continue };
             let top_normal = config.orientation[i] * Vector3::z();
             let (top, bottom) = face_irradiance(lights, &config.position_m[i], &top_normal, t_s);
             let flux_top = self.material.photon_flux_einstein(top);
@@ -179,9 +194,21 @@ impl Chemistry {
             column.step(&self.grid, &self.kinetics, flux_top, flux_bottom, dt);
             if let Some(law) = &self.swelling {
                 for (k, r) in column.sp().iter().enumerate() {
-                    self.log_strain[k] =
-                        law.log_strains(*r).along_direction(self.wire_alignment[i]);
+                    let strains = law.log_strains(*r);
+                    self.log_strain[k] = strains.along_direction(self.wire_alignment[i]);
+                    self.volumetric_strain[k] = strains.volumetric();
                     self.modulus[k] = law.shear_modulus_pa(*r);
+                }
+                let water_before = self.water_m[i];
+                let water_target = free_swelling_water(&self.grid, &self.volumetric_strain);
+                self.water_m[i].relax_toward(&water_target, keep);
+                let rate = self.water_m[i].rate_since(&water_before, dt);
+                self.water_rate_m_per_s[i] = rate;
+                largest = largest
+                    .max((rate.top * dt / h).abs())
+                    .max((rate.bottom * dt / h).abs());
+                if !self.reshapes[i] {
+                    continue;
                 }
                 let target = section_eigenstrain(
                     &self.grid,

@@ -246,6 +246,12 @@ impl Simulation {
                 &self.contact_law,
                 &mut self.contacts,
             );
+            pour_film_water(
+                &mut self.contacts,
+                self.chemistry.as_ref(),
+                &self.contact_law,
+                &self.state.config,
+            );
         }
         let t_end = self.time_s + self.dt_s;
         self.applied_field_t = self.field_at(t_end);
@@ -502,6 +508,23 @@ impl Simulation {
     }
 }
 
+/// Set the water the gel faces pour into each contact's squeeze film (in a liquid, with
+/// chemistry): the film then resists only the gap opening beyond it.
+fn pour_film_water(
+    points: &mut [ContactPoint],
+    chemistry: Option<&Chemistry>,
+    law: &ContactLaw,
+    config: &Configuration,
+) {
+    let Some(chem) = chemistry.filter(|_| law.film_viscosity_pa_s.is_some()) else {
+        return;
+    };
+    let rates = chem.water_rate_m_per_s();
+    for point in points {
+        point.film_inflow_m_per_s = point.film_inflow_m_per_s(&config.orientation, rates);
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -547,6 +570,12 @@ mod tests {
                     &sim.mech.length_m,
                     &sim.contact_law,
                     &mut points,
+                );
+                pour_film_water(
+                    &mut points,
+                    sim.chemistry.as_ref(),
+                    &sim.contact_law,
+                    &start,
                 );
                 assert_eq!(points, sim.contacts, "step {step}");
                 steps_touching += usize::from(!points.is_empty());
