@@ -149,52 +149,40 @@ const INCLINE_RUNS: [(&str, f64); 4] = [
     ("walker_incline_down", 192.0),
 ];
 
-/// Pre-exposures of the SP2 walker's rows, s (lit in its rest pose placed on the floor):
-/// its bend peaks at ≈ 450 s, its legs are flat again by ≈ 1800 s and its arms by ≈ 3000 s.
-const SP2_EXPOSURES_S: [f64; 6] = [300.0, 600.0, 1200.0, 1800.0, 2400.0, 3000.0];
-
-/// The SP2 walker after `exposure_s` of its light (scene lit from t = 0).
-fn sp2_after(exposure_s: f64) -> Scene {
-    let edit = (
-        "duration_s: 3600",
-        format!("duration_s: 3600\ninitial: {{pre_exposure_s: {exposure_s}}}"),
-    );
-    scene("walker_sp2_transient", &[edit])
-}
-
 /// Windows of the SP2 walker's full run (the scene as shipped: flat, lit from t = 0), s.
-const SP2_WINDOWS_S: [(f64, f64); 3] = [(0.0, 300.0), (300.0, 900.0), (900.0, 1800.0)];
+const SP2_WINDOWS_S: [(f64, f64); 4] = [
+    (0.0, 300.0),
+    (300.0, 900.0),
+    (900.0, 1800.0),
+    (1800.0, 3600.0),
+];
 
-/// Mean velocity along x of the shipped SP2 scene over each of [`SP2_WINDOWS_S`], m/s.
-fn sp2_lit_from_flat() -> Vec<f64> {
+/// The shipped SP2 scene: its mean velocity along x over each of [`SP2_WINDOWS_S`], m/s,
+/// and when its hub first turned upside down, s (sampled every 5 s).
+fn sp2_lit_from_flat() -> (Vec<f64>, Option<f64>) {
     let mut sim = Simulation::from_scene(&scene("walker_sp2_transient", &[])).unwrap();
-    SP2_WINDOWS_S
-        .iter()
-        .map(|(from, to)| {
-            sim.run_until(*from, |_| {}).unwrap();
-            let a = sim.observe().centroid_m[0];
-            sim.run_until(*to, |_| {}).unwrap();
-            (sim.observe().centroid_m[0] - a) / (to - from)
-        })
-        .collect()
-}
-
-/// The SP2 walker started from its 300 s rest shape and lit on: mean velocity along x over
-/// the next 2400 s of its run, m/s, and the largest tilt of its hub from the vertical
-/// over the last 600 s (sampled every 5 s), degrees.
-fn sp2_lit_on_from_300_s() -> (f64, f64) {
-    let mut sim = Simulation::from_scene(&sp2_after(300.0)).unwrap();
-    let a = sim.observe().centroid_m[0];
-    let mut tilt_deg: f64 = 0.0;
-    for k in 1..=480 {
-        sim.run_until(5.0 * k as f64, |_| {}).unwrap();
-        if k > 360 {
+    let mut flipped_at = None;
+    let mut run_to = |sim: &mut Simulation, until: f64| {
+        while sim.time_s() + 1e-9 < until {
+            let next = (sim.time_s() + 5.0).min(until);
+            sim.run_until(next, |_| {}).unwrap();
             let [x, y, z, w] = sim.observe().orientation_xyzw;
             let n = UnitQuaternion::from_quaternion(Quaternion::new(w, x, y, z)) * Vector3::z();
-            tilt_deg = tilt_deg.max(n.z.clamp(-1.0, 1.0).acos().to_degrees());
+            if n.z < 0.0 && flipped_at.is_none() {
+                flipped_at = Some(sim.time_s());
+            }
         }
-    }
-    ((sim.observe().centroid_m[0] - a) / 2400.0, tilt_deg)
+    };
+    let speeds = SP2_WINDOWS_S
+        .iter()
+        .map(|(from, to)| {
+            run_to(&mut sim, *from);
+            let a = sim.observe().centroid_m[0];
+            run_to(&mut sim, *to);
+            (sim.observe().centroid_m[0] - a) / (to - from)
+        })
+        .collect();
+    (speeds, flipped_at)
 }
 
 /// Walker magnetizations of the second table, A/m: the preset's and two above it.
@@ -247,14 +235,9 @@ fn main() {
             .collect();
         jobs.into_iter().map(|j| j.join().unwrap()).collect()
     });
-    let (dark, inclines, sp2, sp2_full, sp2_on, turns, swim) = thread::scope(|s| {
+    let (dark, inclines, sp2, turns, swim) = thread::scope(|s| {
         let dark = s.spawn(|| walker_velocity(&scene("walker_floor_dark", &[])));
-        let sp2_full = s.spawn(sp2_lit_from_flat);
-        let sp2_on = s.spawn(sp2_lit_on_from_300_s);
-        let sp2: Vec<_> = SP2_EXPOSURES_S
-            .iter()
-            .map(|t| s.spawn(move || walker_velocity(&sp2_after(*t))))
-            .collect();
+        let sp2 = s.spawn(sp2_lit_from_flat);
         let inclines: Vec<_> = INCLINE_RUNS
             .iter()
             .map(|(name, i)| {
@@ -283,11 +266,7 @@ fn main() {
                 .into_iter()
                 .map(|j| j.join().unwrap())
                 .collect::<Vec<_>>(),
-            sp2.into_iter()
-                .map(|j| j.join().unwrap())
-                .collect::<Vec<_>>(),
-            sp2_full.join().unwrap(),
-            sp2_on.join().unwrap(),
+            sp2.join().unwrap(),
             turns.join().unwrap(),
             swim.join().unwrap(),
         )
@@ -324,20 +303,13 @@ fn main() {
             mm_s(along_slope(v))
         );
     }
-    for (t, v) in SP2_EXPOSURES_S.iter().zip(&sp2) {
+    let (sp2_speeds, sp2_flipped_at) = sp2;
+    let flip = sp2_flipped_at.map_or("stays upright".to_string(), |t| {
+        format!("turns upside down at {t:.0} s")
+    });
+    for ((from, to), v) in SP2_WINDOWS_S.iter().zip(&sp2_speeds) {
         println!(
-            "| SP2 walker pre-exposed {t} s to 23.5 mW/cm² in its rest pose (`walker_sp2_transient`) | {} mm/s | walks, then gradually loses its walking ability under continued light (fig. 4.4D) |",
-            mm_s(v[0])
-        );
-    }
-    println!(
-        "| SP2 walker from its 300 s rest shape, lit on for 2400 s more (`walker_sp2_transient`) | {} mm/s (hub tilted up to {:.0}° over the last 600 s) | loses its walking ability under continued light (fig. 4.4D) |",
-        mm_s(sp2_on.0),
-        sp2_on.1
-    );
-    for ((from, to), v) in SP2_WINDOWS_S.iter().zip(&sp2_full) {
-        println!(
-            "| SP2 walker as shipped (flat, lit from t = 0), {from}–{to} s (`walker_sp2_transient`) | {} mm/s | bends, walks, then loses its walking ability (fig. 4.4B–D) |",
+            "| SP2 walker as shipped (flat, lit from t = 0; {flip}), {from}–{to} s (`walker_sp2_transient`) | {} mm/s | bends, walks, then loses its walking ability (fig. 4.4B–D) |",
             mm_s(*v)
         );
     }

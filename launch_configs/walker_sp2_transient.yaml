@@ -1,16 +1,11 @@
 # The transient SP2 walker of thesis §4.6 (fig. 4.4 B–D): starts flat and dark, lit from
-# below at 23.5 mW/cm² from t = 0, 60 minutes of sim time. The thesis's sample bends up,
-# walks, then flattens and loses its gait under continued light. This model does not
-# reproduce that in the full run (the thesis table, `cargo run --release --example
-# thesis_table`): the flat sheet is held on the floor by the water film under it (the
-# squeeze film that keeps the dark walker still) while its rest bend builds, then pops
-# up at ≈ 290 s, and what it does next depends on last details (as shipped it lands
-# upside down and stays put; with the floor's friction at 0.5 instead of 5 it lands upright
-# and walks). Pre-exposed in its
-# rest pose instead (`initial: pre_exposure_s`), the bleaching does what the thesis
-# describes: 1.2 mm/s after 300 s, 0.49 after 1800 s, none after 3000 s (the legs are
-# flat again by ≈ 1800 s; the arms, whose wires lie across them and which so curl ≈ 3.7×
-# more, eq. 4.2, turn their outer pieces away from the light and bleach last).
+# below at 23.5 mW/cm² from t = 0, 60 minutes of sim time. The sheet bends; the water its
+# lit bottom face gives off as it de-swells opens the squeeze film under it, so it rises
+# off the floor at ≈ 70 s and walks (0.7 mm/s over the first 15 minutes). Its arms, with
+# the wires across them, curl past a half turn and at ≈ 570 s it turns upside down
+# (the thesis's sample stays upright) and walks on on its back; as the gel bleaches
+# through its legs flatten (rest curvature 442 → 6 1/m) and it stops: 0.11 mm/s over
+# 15–30 min, none over 30–60 min (`cargo run --release --example thesis_table`).
 name: transient SP2 walker
 description: "SP2 cross walker in water under 23.5 mW/cm^2 from below: bends, walks, flattens"
 duration_s: 3600
