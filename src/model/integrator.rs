@@ -754,7 +754,14 @@ impl Stepper {
                 h.fixed_view_mut::<3, 3>(0, 0).add_assign(&(mass * inv_dt2));
                 let psi = log(&(q * frame.predicted.orientation[i].inverse()));
                 let k = frame.inertia_world[i] * inv_dt2;
-                add_rotation_term(&mut merit, &mut g, &mut h, &psi, quadratic(&k, &psi));
+                add_rotation_term(
+                    &mut merit,
+                    &mut g,
+                    &mut h,
+                    &psi,
+                    quadratic(&k, &psi),
+                    derivatives,
+                );
                 if let (Some(ff), Some(fluid)) = (&frame.fluid, loads.fluid) {
                     let r0 = &ff.start_rotation[i];
                     let drag = &fluid.pieces[i].drag;
@@ -764,6 +771,7 @@ impl Stepper {
                         dt_s,
                         &drag.linear_n_s_per_m,
                         &drag.quadratic_n_s2_per_m2,
+                        derivatives,
                     );
                     merit += value;
                     g.fixed_rows_mut::<3>(0).add_assign(&grad);
@@ -775,8 +783,9 @@ impl Stepper {
                         dt_s,
                         &drag.angular_linear_n_m_s,
                         &drag.angular_quadratic_n_m_s2,
+                        derivatives,
                     );
-                    add_rotation_term(&mut merit, &mut g, &mut h, &chi, term);
+                    add_rotation_term(&mut merit, &mut g, &mut h, &chi, term, derivatives);
                 }
             }
             if derivatives {
@@ -940,16 +949,21 @@ fn quadratic(k: &Matrix3<f64>, psi: &Vector3<f64>) -> RotationTerm {
     (0.5 * psi.dot(&k_psi), k_psi, *k)
 }
 
-/// Add a term of ψ = log(R R_refᵀ) to Φ: its exact gradient J_l⁻ᵀ(ψ) ∂ψ and the
-/// Gauss–Newton Hessian J_l⁻ᵀ ∂²ψ J_l⁻¹ in the world rotation increment.
+/// Add a term of ψ = log(R R_refᵀ) to Φ and, with `derivatives`, its exact gradient
+/// J_l⁻ᵀ(ψ) ∂ψ and the Gauss–Newton Hessian J_l⁻ᵀ ∂²ψ J_l⁻¹ in the world rotation
+/// increment.
 fn add_rotation_term(
     merit: &mut f64,
     g: &mut Vector6<f64>,
     h: &mut Matrix6<f64>,
     psi: &Vector3<f64>,
     (value, grad, hess): RotationTerm,
+    derivatives: bool,
 ) {
     *merit += value;
+    if !derivatives {
+        return;
+    }
     let jl_inv = left_jacobian_inverse(psi);
     g.fixed_rows_mut::<3>(3)
         .add_assign(&(jl_inv.transpose() * grad));
@@ -974,16 +988,24 @@ fn add_rotated_vector_potential(
 }
 
 /// Drag dissipation over a step, dt Σ_k [½ c_k u_k² + ⅓ q_k |u_k|³] with u = R₀ᵀ d / dt
-/// (the step's mean velocity in the frozen piece frame), with its exact gradient
-/// R₀ (c u + q |u| u) and Hessian R₀ diag((c + 2 q |u|)/dt) R₀ᵀ in d.
+/// (the step's mean velocity in the frozen piece frame), with (if `derivatives`, else
+/// zeros) its exact gradient R₀ (c u + q |u| u) and Hessian R₀ diag((c + 2 q |u|)/dt) R₀ᵀ
+/// in d.
 fn dissipation(
     r0: &Matrix3<f64>,
     d: &Vector3<f64>,
     dt_s: f64,
     c: &Vector3<f64>,
     q: &Vector3<f64>,
+    derivatives: bool,
 ) -> (f64, Vector3<f64>, Matrix3<f64>) {
     let u = r0.transpose() * d / dt_s;
+    if !derivatives {
+        let value = (0..3)
+            .map(|k| dt_s * (0.5 * c[k] + q[k] * u[k].abs() / 3.0) * u[k] * u[k])
+            .sum();
+        return (value, Vector3::zeros(), Matrix3::zeros());
+    }
     let mut value = 0.0;
     let mut force = Vector3::zeros();
     let mut stiffness = Vector3::zeros();
@@ -1142,14 +1164,16 @@ mod tests {
         );
         // Mixed signs, so every axis and both branches of |u| are exercised.
         let d = r0 * Vector3::new(2e-3, -1e-3, 3e-3);
-        let (_, grad, hess) = dissipation(&r0, &d, dt, &c, &q);
+        let (_, grad, hess) = dissipation(&r0, &d, dt, &c, &q, true);
         let eps = 1e-8;
         for k in 0..3 {
             let e = Vector3::ith(k, eps);
-            let (fp, gp, _) = dissipation(&r0, &(d + e), dt, &c, &q);
-            let (fm, gm, _) = dissipation(&r0, &(d - e), dt, &c, &q);
+            let (fp, gp, _) = dissipation(&r0, &(d + e), dt, &c, &q, true);
+            let (fm, gm, _) = dissipation(&r0, &(d - e), dt, &c, &q, true);
             // Central differences: O(eps²) truncation against values of order 1e-3.
             assert!(((fp - fm) / (2.0 * eps) - grad[k]).abs() < 1e-9 * grad.norm());
+            // The value alone is the same sum, to the bit.
+            assert_eq!(dissipation(&r0, &(d + e), dt, &c, &q, false).0, fp);
             let column = (gp - gm) / (2.0 * eps);
             assert!((column - hess.column(k)).norm() < 1e-7 * hess.norm());
         }

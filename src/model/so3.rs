@@ -16,6 +16,16 @@ pub fn exp(theta: &Vector3<f64>) -> UnitQuaternion<f64> {
 
 /// log: unit quaternion → rotation vector (rad), angle in [0, π].
 pub fn log(q: &UnitQuaternion<f64>) -> Vector3<f64> {
+    let (w, v) = (q.w, q.imag());
+    let s = v.norm();
+    // θ = 2 atan2(s, w) on the hemisphere w ≥ 0. Below s/w = 0.02 (θ < 2.3°, every step
+    // increment) the series 2 atan(t)/t = 2 (1 − t²/3 + t⁴/5 − t⁶/7 + t⁸/9) is exact to
+    // f64 rounding (next term t¹⁰/11 < 1e-18) and saves the atan2.
+    if w > 0.0 && s < 0.02 * w {
+        let t2 = (s / w) * (s / w);
+        let series = 1.0 - t2 * (1.0 / 3.0 - t2 * (0.2 - t2 * (1.0 / 7.0 - t2 / 9.0)));
+        return v * (2.0 * series / w);
+    }
     q.scaled_axis()
 }
 
@@ -23,10 +33,12 @@ pub fn log(q: &UnitQuaternion<f64>) -> Vector3<f64> {
 pub fn left_jacobian_inverse(theta: &Vector3<f64>) -> Matrix3<f64> {
     let angle = theta.norm();
     let k = skew(theta);
-    // Coefficient of [θ]×²: 1/θ² − (1 + cos θ)/(2 θ sin θ); its series below 1e-4 rad
-    // (1/12 + θ²/720) is exact to f64 rounding there.
-    let c = if angle < 1e-4 {
-        1.0 / 12.0 + angle * angle / 720.0
+    // Coefficient of [θ]×²: 1/θ² − (1 + cos θ)/(2 θ sin θ) = 1/θ² − cot(θ/2)/(2θ); its
+    // series below 0.03 rad (1/12 + θ²/720 + θ⁴/30240 + θ⁶/1209600, next term
+    // θ⁸/47900160 < 2e-20) is exact to f64 rounding there and saves the cos and sin.
+    let c = if angle < 0.03 {
+        let a2 = angle * angle;
+        1.0 / 12.0 + a2 * (1.0 / 720.0 + a2 * (1.0 / 30240.0 + a2 / 1209600.0))
     } else {
         1.0 / (angle * angle) - (1.0 + angle.cos()) / (2.0 * angle * angle.sin())
     };
@@ -57,6 +69,35 @@ mod tests {
             let predicted = theta + left_jacobian_inverse(&theta) * w;
             // First-order identity: residual is O(|w|²) ≈ 1e-13 plus rounding of log.
             assert!((composed - predicted).norm() < 1e-12, "{theta:?}");
+        }
+    }
+
+    /// The small-angle log agrees with the exact one on both sides of its threshold and
+    /// on both quaternion hemispheres; the Jacobian series with the closed form.
+    #[test]
+    fn small_angle_series_match_the_closed_forms() {
+        for angle in [1e-9, 1e-5, 0.01, 0.0399, 0.0401, 0.029, 0.031, 0.5] {
+            let theta = Vector3::new(0.6, -0.48, 0.64) * angle;
+            let q = exp(&theta);
+            let negated = UnitQuaternion::new_unchecked(-q.into_inner());
+            for q in [q, negated] {
+                // Rounding of the exp/log round trip: a few ulps of θ.
+                assert!(
+                    (log(&q) - theta).norm() <= 1e-15 * angle.max(1e-3),
+                    "{angle}"
+                );
+            }
+            let k = skew(&theta);
+            let closed = 1.0 / (angle * angle) - (1.0 + angle.cos()) / (2.0 * angle * angle.sin());
+            let exact = Matrix3::identity() - 0.5 * k + closed * k * k;
+            // The closed form loses ≈ ε/θ² of its coefficient to cancellation, times the
+            // θ² of [θ]×²: a few ulps; below 1e-3 rad it is too noisy to compare.
+            if angle > 1e-3 {
+                assert!(
+                    (left_jacobian_inverse(&theta) - exact).amax() < 1e-13,
+                    "{angle}"
+                );
+            }
         }
     }
 
