@@ -529,6 +529,35 @@ fn pour_film_water(
 mod tests {
     use super::*;
 
+    /// Lit from below, a sheet gives water off through its lit bottom face only (the
+    /// unbleached sheet is optically thick: its top half stays dark), the rigid hub
+    /// included, and the floor contacts under the hub take that rate into their film.
+    #[test]
+    fn the_lit_face_pours_its_water_into_the_film_it_lies_on() {
+        let text = std::fs::read_to_string(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/launch_configs/walker_sp2_transient.yaml"
+        ))
+        .unwrap();
+        let mut sim = Simulation::from_scene(&Scene::from_yaml_str(&text).unwrap()).unwrap();
+        sim.run_until(30.0, |_| {}).unwrap();
+        let rates = sim.chemistry.as_ref().unwrap().water_rate_m_per_s();
+        for (i, rate) in rates.iter().enumerate() {
+            assert!(rate.bottom > 0.0, "piece {i} gives no water: {rate:?}");
+            // e^{-69/2} of the light reaches the mid-plane: the top half does not bleach.
+            assert!(rate.top.abs() < 1e-9 * rate.bottom, "piece {i}: {rate:?}");
+        }
+        let under_hub: Vec<_> = sim
+            .contacts
+            .iter()
+            .filter(|c| c.piece == 0 && c.partner_piece().is_none())
+            .collect();
+        assert!(!under_hub.is_empty(), "the hub lies on the floor at 30 s");
+        for c in under_hub {
+            assert_eq!(c.film_inflow_m_per_s, rates[0].bottom);
+        }
+    }
+
     /// The pruned detection (rapier's broad phase at the pieces' scale, issue 7) hands the
     /// model the very contact points, bit for bit, of rapier's `CollisionPipeline`, which
     /// kept every pair of pieces in its narrow phase (both listed by piece and partner;
