@@ -391,6 +391,8 @@ impl Stepper {
         // Whether `self.grad`/`self.tree` already hold the derivatives at `config` (an
         // accepted full Newton step assembled them while measuring its merit).
         let mut assembled = None;
+        // The last full Newton update, for the contraction estimate.
+        let mut previous_full_norm: Option<f64> = None;
         for iteration in 1..=settings.max_iterations {
             stats.iterations = iteration;
             let merit = match assembled.take() {
@@ -424,6 +426,16 @@ impl Stepper {
                     dx.max(dphi)
                 })
                 .fold(0.0, f64::max);
+            // This update is the last if it meets the tolerance, or if the one after it
+            // would: with the contraction θ = |Δₖ|/|Δₖ₋₁| of two full updates, the rest of
+            // the iteration is about θ/(1 − θ)|Δₖ| (the stopping rule of Hairer & Wanner,
+            // Solving ODEs II §IV.8). Near the solution Newton converges quadratically, so
+            // θ is small and the step is done one solve early.
+            let last = full_norm <= settings.tolerance
+                || previous_full_norm.is_some_and(|previous| {
+                    let theta = full_norm / previous;
+                    theta < 1.0 && theta / (1.0 - theta) * full_norm <= settings.tolerance
+                });
             // Line search. Once the predicted decrease is at rounding level of Φ, take the
             // full Newton step (Φ differences are no longer informative there).
             let mut alpha = 1.0;
@@ -435,7 +447,7 @@ impl Stepper {
                 }
                 // The full step's derivatives serve the next iteration if it is accepted
                 // and does not already meet the tolerance (the matrix is then at hand).
-                let reuse = alpha == 1.0 && full_norm > settings.tolerance;
+                let reuse = alpha == 1.0 && !last;
                 let trial_merit = self.assemble(body, mech, &frame, &trial, loads, dynamics, reuse);
                 if trial_merit <= merit + 1e-4 * alpha * slope || alpha < 1e-10 {
                     if reuse {
@@ -448,10 +460,11 @@ impl Stepper {
             std::mem::swap(&mut config, &mut trial);
             // α is a power of two, so this equals the scaled norm of α·direction exactly.
             stats.update_norm = alpha * full_norm;
-            if stats.update_norm <= settings.tolerance {
+            if stats.update_norm <= settings.tolerance || (last && alpha == 1.0) {
                 stats.converged = true;
                 break;
             }
+            previous_full_norm = (alpha == 1.0).then_some(full_norm);
         }
         // BDF2 keeps the state this step started from (reusing the last one's storage).
         let started = (self.scheme == Scheme::Bdf2).then(|| {
