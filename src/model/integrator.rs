@@ -116,8 +116,8 @@ impl std::fmt::Display for Scheme {
 /// Newton controls.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct NewtonSettings {
-    /// Converged when every piece's Newton update is below this, in rad and in units
-    /// of the piece length.
+    /// Converged when every piece's Newton update, or the rest of the iteration that the
+    /// contraction predicts, is below this, in rad and in units of the piece length.
     pub tolerance: f64,
     /// Iteration cap per step.
     pub max_iterations: usize,
@@ -128,7 +128,8 @@ pub struct NewtonSettings {
 pub struct StepStats {
     /// Newton iterations used.
     pub iterations: usize,
-    /// Whether the tolerance was met.
+    /// Whether the tolerance was met: by the last update, or by the rest of the iteration
+    /// that the contraction of the last two full updates predicts.
     pub converged: bool,
     /// Last scaled Newton update.
     pub update_norm: f64,
