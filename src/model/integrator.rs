@@ -1014,18 +1014,16 @@ fn dissipation(
     derivatives: bool,
 ) -> (f64, Vector3<f64>, Matrix3<f64>) {
     let u = r0.transpose() * d / dt_s;
+    let value = (0..3)
+        .map(|k| dt_s * (0.5 * c[k] + q[k] * u[k].abs() / 3.0) * u[k] * u[k])
+        .sum();
     if !derivatives {
-        let value = (0..3)
-            .map(|k| dt_s * (0.5 * c[k] + q[k] * u[k].abs() / 3.0) * u[k] * u[k])
-            .sum();
         return (value, Vector3::zeros(), Matrix3::zeros());
     }
-    let mut value = 0.0;
     let mut force = Vector3::zeros();
     let mut stiffness = Vector3::zeros();
     for k in 0..3 {
         let a = u[k].abs();
-        value += dt_s * (0.5 * c[k] + q[k] * a / 3.0) * u[k] * u[k];
         force[k] = (c[k] + q[k] * a) * u[k];
         stiffness[k] = (c[k] + 2.0 * q[k] * a) / dt_s;
     }
@@ -1186,8 +1184,9 @@ mod tests {
             let (fm, gm, _) = dissipation(&r0, &(d - e), dt, &c, &q, true);
             // Central differences: O(eps²) truncation against values of order 1e-3.
             assert!(((fp - fm) / (2.0 * eps) - grad[k]).abs() < 1e-9 * grad.norm());
-            // The value alone is the same sum, to the bit.
-            assert_eq!(dissipation(&r0, &(d + e), dt, &c, &q, false).0, fp);
+            // Without derivatives the value is the same and nothing else is formed.
+            let (value, g0, h0) = dissipation(&r0, &(d + e), dt, &c, &q, false);
+            assert!(value == fp && g0 == Vector3::zeros() && h0 == Matrix3::zeros());
             let column = (gp - gm) / (2.0 * eps);
             assert!((column - hess.column(k)).norm() < 1e-7 * hess.norm());
         }
