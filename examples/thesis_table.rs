@@ -150,11 +150,12 @@ const INCLINE_RUNS: [(&str, f64); 4] = [
 ];
 
 /// Windows of the SP2 walker's full run (the scene as shipped: flat, lit from t = 0), s.
-const SP2_WINDOWS_S: [(f64, f64); 4] = [
+const SP2_WINDOWS_S: [(f64, f64); 5] = [
     (0.0, 300.0),
     (300.0, 900.0),
     (900.0, 1800.0),
-    (1800.0, 3600.0),
+    (1800.0, 2400.0),
+    (2400.0, 3600.0),
 ];
 
 /// The shipped SP2 scene: its mean velocity along x over each of [`SP2_WINDOWS_S`], m/s,

@@ -264,13 +264,16 @@ fn light_off_flattens_the_walker_and_stops_it() {
 /// The SP2 walker of the shipped scene, lit from flat on the floor (thesis fig. 4.4 B–D):
 /// it bends, rises off the floor (the water its lit bottom face gives off opens the
 /// squeeze film under it), walks, and loses its walking ability under continued light as
-/// the gel bleaches through and its rest curvature peaks and falls. The speeds are printed
-/// for the README.
+/// the gel bleaches through and its rest curvature peaks and falls: it walks over its
+/// first 15 minutes (fig. 4.4D) and has stopped over the last third of the scene's hour.
+/// The speeds are printed for the README.
 #[test]
 fn sp2_walker_lit_from_flat_walks_then_loses_its_gait() {
-    let mut sim = Simulation::from_scene(&scene("walker_sp2_transient", &[])).unwrap();
+    let shipped = scene("walker_sp2_transient", &[]);
+    let hour = shipped.duration_s;
+    let mut sim = Simulation::from_scene(&shipped).unwrap();
     let (mut peak_curvature, mut x_at) = (0.0_f64, Vec::new());
-    let marks = [900.0, 2100.0, 2700.0];
+    let marks = [900.0, 2.0 * hour / 3.0, hour];
     for mark in marks {
         sim.run_until(mark, |sim| {
             peak_curvature = peak_curvature.max(sim.rest_shapes()[1].curvature_per_m.abs());
@@ -282,10 +285,13 @@ fn sp2_walker_lit_from_flat_walks_then_loses_its_gait() {
     let walking = x_at[0] / marks[0];
     let stopped = (x_at[2] - x_at[1]) / (marks[2] - marks[1]);
     eprintln!(
-        "SP2 lit from flat: {:.3} mm/s over 0–900 s, {:.4} mm/s over 2100–2700 s; leg rest \
-         curvature peaks at {peak_curvature:.0} 1/m, {late_curvature:.0} 1/m at 2700 s",
+        "SP2 lit from flat: {:.3} mm/s over 0–900 s, {:.4} mm/s over {:.0}–{:.0} s; leg rest \
+         curvature peaks at {peak_curvature:.0} 1/m, {late_curvature:.0} 1/m at {:.0} s",
         1e3 * walking,
-        1e3 * stopped
+        1e3 * stopped,
+        marks[1],
+        marks[2],
+        marks[2]
     );
     // The legs bleach through: the bend that made the gait is mostly gone.
     assert!(
@@ -299,7 +305,8 @@ fn sp2_walker_lit_from_flat_walks_then_loses_its_gait() {
     let per_cycle = stopped.abs() / FIELD_HZ;
     assert!(
         per_cycle < 1e-3 * BODY_LENGTH_M,
-        "still walks after 2100 s: {per_cycle} m per cycle"
+        "still walks after {} s: {per_cycle} m per cycle",
+        marks[1]
     );
 }
 

@@ -1,4 +1,4 @@
-//! The chemistry stage: one photochemistry column per photoactive segment, swelling
+//! The chemistry stage: one photochemistry column per segment, swelling
 //! equilibrium per layer, and the rest shape relaxing toward its eigenstrain (DESIGN §4.1–4.3).
 //! Runs at its own step, much longer than the mechanics step.
 
@@ -10,7 +10,7 @@ use crate::model::layers::LayerGrid;
 use crate::model::light::{LightSource, face_irradiance};
 use crate::model::material::Material;
 use crate::model::photochem::{PhotoColumn, PhotoKinetics};
-use crate::model::swelling::SwellingLaw;
+use crate::model::swelling::{FreeSwellingStrains, SwellingLaw};
 use nalgebra::Vector3;
 
 /// State and constants of the chemistry stage.
@@ -39,7 +39,7 @@ pub struct Chemistry {
     /// Sim time of the next chemistry update, s.
     next_s: f64,
     log_strain: Vec<f64>,
-    volumetric_strain: Vec<f64>,
+    layer_strains: Vec<FreeSwellingStrains>,
     modulus: Vec<f64>,
     /// Sim time at which the rest shape froze, s (`None` while it still evolves).
     frozen_at_s: Option<f64>,
@@ -89,7 +89,13 @@ impl Chemistry {
             dt_s,
             next_s: 0.0,
             log_strain: vec![0.0; layers],
-            volumetric_strain: vec![0.0; layers],
+            layer_strains: vec![
+                FreeSwellingStrains {
+                    along_wires: 0.0,
+                    across_wires: 0.0,
+                };
+                layers
+            ],
             modulus: vec![0.0; layers],
             frozen_at_s: None,
             frozen_normals: Vec::new(),
@@ -196,11 +202,11 @@ impl Chemistry {
                 for (k, r) in column.sp().iter().enumerate() {
                     let strains = law.log_strains(*r);
                     self.log_strain[k] = strains.along_direction(self.wire_alignment[i]);
-                    self.volumetric_strain[k] = strains.volumetric();
+                    self.layer_strains[k] = strains;
                     self.modulus[k] = law.shear_modulus_pa(*r);
                 }
                 let water_before = self.water_m[i];
-                let water_target = free_swelling_water(&self.grid, &self.volumetric_strain);
+                let water_target = free_swelling_water(&self.grid, &self.layer_strains);
                 self.water_m[i].relax_toward(&water_target, keep);
                 let rate = self.water_m[i].rate_since(&water_before, dt);
                 self.water_rate_m_per_s[i] = rate;
