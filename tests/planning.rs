@@ -140,7 +140,7 @@ fn waypoint_controller_walks_the_example_course() {
     let mut settings = WaypointSettings::walker();
     // A budget of twice the time of walking the polyline at 75 µm/s (117 s; the 16 mT
     // speed before session 6, now 0.65 mm/s): a walker that wanders or tumbles runs out
-    // of time. The course takes ≈ 43 s, most of it turning.
+    // of time. The course takes ≈ 50 s, most of it turning.
     settings.time_limit_s = 2.0 * length_m / 75e-6;
     let mut sim = walker();
     let report = follow(&mut sim, &course, &settings, |_| {}).unwrap();

@@ -18,7 +18,7 @@
 //! and every step is globalised by an Armijo line search on Φ.
 
 use super::body::{Attachment, Body, JointParams};
-use super::contact::{ContactLaw, ContactPoint, Partner};
+use super::contact::{ContactLaw, ContactPoint};
 use super::eigenstrain::RestShapeState;
 use super::elastic::{ChildFrame, JointSpring, ParentFrame, evaluate_joint, joint_strain};
 use super::fluid::FluidLoads;
@@ -312,14 +312,9 @@ type PressingPair = (usize, Option<usize>);
 fn pressing_pairs(loads: &Loads) -> Vec<PressingPair> {
     let mut pairs: Vec<PressingPair> = Vec::new();
     for c in loads.contact.iter().flat_map(|c| c.points) {
-        if c.lagged_normal_force_n > 0.0 {
-            let partner = match c.partner {
-                Partner::Fixed(_) => None,
-                Partner::Piece { index, .. } => Some(index),
-            };
-            if !pairs.contains(&(c.piece, partner)) {
-                pairs.push((c.piece, partner));
-            }
+        let pair = (c.piece, c.partner_piece());
+        if c.lagged_normal_force_n > 0.0 && !pairs.contains(&pair) {
+            pairs.push(pair);
         }
     }
     pairs

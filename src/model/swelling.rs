@@ -176,7 +176,7 @@ impl ReinforcedSwelling {
 
 /// Logarithmic free-swelling strains along and across the nanowires relative to the
 /// reference state, dimensionless (negative when the gel contracts).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct FreeSwellingStrains {
     /// ln λ_A, along the wires.
     pub along_wires: f64,

@@ -49,8 +49,8 @@ pub struct Solver {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Integrator {
-    /// The most accurate scheme for the cost: BDF2 (on the walker it cuts the leg-span
-    /// amplitude error at 5 ms from 18 % to 3.5 %, with fewer Newton iterations).
+    /// The most accurate scheme for the cost: BDF2 (README, "Speed against error", for
+    /// the walker's figures against backward Euler).
     #[default]
     Auto,
     /// First order, the most dissipative.

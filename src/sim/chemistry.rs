@@ -89,13 +89,7 @@ impl Chemistry {
             dt_s,
             next_s: 0.0,
             log_strain: vec![0.0; layers],
-            layer_strains: vec![
-                FreeSwellingStrains {
-                    along_wires: 0.0,
-                    across_wires: 0.0,
-                };
-                layers
-            ],
+            layer_strains: vec![FreeSwellingStrains::default(); layers],
             modulus: vec![0.0; layers],
             frozen_at_s: None,
             frozen_normals: Vec::new(),

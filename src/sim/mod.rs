@@ -529,17 +529,23 @@ fn pour_film_water(
 mod tests {
     use super::*;
 
+    /// The text of the shipped scene `launch_configs/<name>.yaml`.
+    fn shipped_yaml(name: &str) -> String {
+        let path = format!("{}/launch_configs/{name}.yaml", env!("CARGO_MANIFEST_DIR"));
+        std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"))
+    }
+
+    /// The shipped scene `name`, built.
+    fn shipped(name: &str) -> Simulation {
+        Simulation::from_scene(&Scene::from_yaml_str(&shipped_yaml(name)).unwrap()).unwrap()
+    }
+
     /// Lit from below, a sheet gives water off through its lit bottom face only (the
     /// unbleached sheet is optically thick: its top half stays dark), the rigid hub
     /// included, and the floor contacts under the hub take that rate into their film.
     #[test]
     fn the_lit_face_pours_its_water_into_the_film_it_lies_on() {
-        let text = std::fs::read_to_string(concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/launch_configs/walker_sp2_transient.yaml"
-        ))
-        .unwrap();
-        let mut sim = Simulation::from_scene(&Scene::from_yaml_str(&text).unwrap()).unwrap();
+        let mut sim = shipped("walker_sp2_transient");
         sim.run_until(30.0, |_| {}).unwrap();
         let rates = sim.chemistry.as_ref().unwrap().water_rate_m_per_s();
         for (i, rate) in rates.iter().enumerate() {
@@ -567,14 +573,7 @@ mod tests {
     /// narrow-phase pairs.
     #[test]
     fn pruned_detection_finds_the_collision_pipelines_points() {
-        let read = |name: &str| {
-            std::fs::read_to_string(format!(
-                "{}/launch_configs/{name}.yaml",
-                env!("CARGO_MANIFEST_DIR")
-            ))
-            .unwrap()
-        };
-        let curl = read("strip_lit")
+        let curl = shipped_yaml("strip_lit")
             .replace("intensity_mw_per_cm2: 96", "intensity_mw_per_cm2: 4800")
             .replace("preset: sp1", "preset: sp1\n  swelling_time_s: 10")
             .replace(
@@ -584,7 +583,10 @@ mod tests {
         // (scene, steps, fewest steps with contact points): the walker stands on its
         // floor but for brief hops as it rocks (984 of 1000 steps touch); the strip's ends
         // meet after about 6 s.
-        for (yaml, steps, touching) in [(read("walker_floor_lit"), 1000, 900), (curl, 800, 100)] {
+        for (yaml, steps, touching) in [
+            (shipped_yaml("walker_floor_lit"), 1000, 900),
+            (curl, 800, 100),
+        ] {
             let mut sim = Simulation::from_scene(&Scene::from_yaml_str(&yaml).unwrap()).unwrap();
             let mut reference = sim.collision.clone().expect("detects contacts");
             let mut points = Vec::new();
@@ -625,12 +627,7 @@ mod tests {
     /// The guard names each kind of quantity it checks, with the piece.
     #[test]
     fn the_guard_names_the_quantity_and_the_piece() {
-        let text = std::fs::read_to_string(concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/launch_configs/walker_floor_dark.yaml"
-        ))
-        .unwrap();
-        let mut sim = Simulation::from_scene(&Scene::from_yaml_str(&text).unwrap()).unwrap();
+        let mut sim = shipped("walker_floor_dark");
         let stats = sim.step().unwrap();
         assert!(!sim.contacts().is_empty(), "the walker rests on the floor");
         let named = |sim: &Simulation| sim.first_non_finite(&stats, true);
