@@ -432,29 +432,22 @@ impl Stepper {
                     let theta = full_norm / previous;
                     theta < 1.0 && theta / (1.0 - theta) * full_norm <= settings.tolerance
                 });
-            // Line search. Once the predicted decrease is at rounding level of Φ, take the
-            // full Newton step (Φ differences are no longer informative there).
-            let mut alpha = 1.0;
-            let rounding = -slope <= 1e-13 * (merit.abs() + f64::MIN_POSITIVE);
-            loop {
-                apply(&config, &direction, alpha, &mut trial);
-                if rounding {
-                    break;
-                }
-                // The full step's derivatives serve the next iteration if it is accepted
-                // and does not already meet the tolerance (the matrix is then at hand).
-                let reuse = alpha == 1.0 && !last;
-                let trial_merit = self.assemble(body, mech, &frame, &trial, loads, dynamics, reuse);
-                if trial_merit <= merit + 1e-4 * alpha * slope || alpha < 1e-10 {
-                    if reuse {
-                        assembled = Some(trial_merit);
-                    }
-                    break;
-                }
-                alpha *= 0.5;
-            }
+            // Once the predicted decrease is at rounding level of Φ, or the update is the
+            // last (Newton is then in its quadratic range, where the full step is the
+            // descent a line search would accept), take the full Newton step without
+            // measuring Φ there.
+            let alpha = if -slope <= 1e-13 * (merit.abs() + f64::MIN_POSITIVE) || last {
+                apply(&config, &direction, 1.0, &mut trial);
+                1.0
+            } else {
+                let (alpha, at_alpha) = self.line_search(
+                    body, mech, &frame, loads, dynamics, &config, &direction, merit, slope,
+                    &mut trial,
+                );
+                assembled = at_alpha;
+                alpha
+            };
             std::mem::swap(&mut config, &mut trial);
-            // α is a power of two, so this equals the scaled norm of α·direction exactly.
             stats.update_norm = alpha * full_norm;
             if stats.update_norm <= settings.tolerance || (last && alpha == 1.0) {
                 stats.converged = true;
@@ -850,6 +843,89 @@ impl Stepper {
             }
         }
         merit
+    }
+
+    /// Step length α along `direction` from `config` (Φ = `merit`, dΦ/dα = `slope` < 0
+    /// there), with `trial` left at config ⊕ α·direction. The full step is taken when it
+    /// decreases Φ enough (Armijo, 1e-4). Otherwise Φ has its minimum along the line
+    /// inside the step, typically where a contact's slip crosses the narrow stick zone
+    /// of its friction (the Huber kink), along which Newton's model has no curvature in
+    /// the sliding branch. The search brackets the root of dΦ/dα = ∇Φ·p (exact: the
+    /// orientations move along one-parameter rotations) by regula falsi (Illinois)
+    /// until |dΦ/dα| ≤ ½|slope| with Armijo's decrease (strong Wolfe), which puts the
+    /// iterate near that zone instead of far short of it or past it, where halving left
+    /// Newton zigzagging across the kink for tens of iterations. Halving stands in where
+    /// no bracket forms. Trials are assembled with derivatives; returns Φ at the
+    /// accepted α when `self.grad`/`self.tree` hold its derivatives.
+    #[allow(clippy::too_many_arguments)]
+    fn line_search(
+        &mut self,
+        body: &Body,
+        mech: &Mechanics,
+        frame: &StepFrame,
+        loads: &Loads,
+        dynamics: Dynamics,
+        config: &Configuration,
+        direction: &[Vector6<f64>],
+        merit: f64,
+        slope: f64,
+        trial: &mut Configuration,
+    ) -> (f64, Option<f64>) {
+        let evaluate = |this: &mut Self, alpha: f64, trial: &mut Configuration| {
+            apply(config, direction, alpha, trial);
+            let value = this.assemble(body, mech, frame, trial, loads, dynamics, true);
+            let derivative: f64 = this.grad.iter().zip(direction).map(|(g, p)| g.dot(p)).sum();
+            (value, derivative)
+        };
+        let armijo = |alpha: f64, value: f64| value <= merit + 1e-4 * alpha * slope;
+        let (value, derivative) = evaluate(self, 1.0, trial);
+        if armijo(1.0, value) {
+            return (1.0, Some(value));
+        }
+        // Bracket [lo, hi] of the root of dΦ/dα: negative at lo, positive at hi.
+        let (mut lo, mut d_lo) = (0.0, slope);
+        let (mut hi, mut d_hi) = (1.0, derivative);
+        // Whether the last trial replaced hi (Some(true)) or lo (Some(false)).
+        let mut moved_hi = None;
+        if d_hi > 0.0 && value.is_finite() {
+            for _ in 0..20 {
+                let width = hi - lo;
+                let secant = lo - d_lo * width / (d_hi - d_lo);
+                let alpha = secant.clamp(lo + 0.01 * width, hi - 0.01 * width);
+                let (value, derivative) = evaluate(self, alpha, trial);
+                let decreased = armijo(alpha, value);
+                if decreased && derivative.abs() <= 0.5 * slope.abs() {
+                    return (alpha, Some(value));
+                }
+                // Illinois: the end kept twice running has its derivative halved, so the
+                // secant does not stall against it (dΦ/dα is kinked inside the bracket).
+                let replace_hi = derivative > 0.0 || !decreased;
+                if replace_hi {
+                    (hi, d_hi) = (alpha, derivative.max(f64::MIN_POSITIVE));
+                } else {
+                    (lo, d_lo) = (alpha, derivative);
+                }
+                match (moved_hi, replace_hi) {
+                    (Some(true), true) => d_lo *= 0.5,
+                    (Some(false), false) => d_hi *= 0.5,
+                    _ => {}
+                }
+                moved_hi = Some(replace_hi);
+            }
+            if lo > 0.0 {
+                let (value, _) = evaluate(self, lo, trial);
+                return (lo, Some(value));
+            }
+        }
+        let mut alpha = 0.5;
+        loop {
+            apply(config, direction, alpha, trial);
+            let value = self.assemble(body, mech, frame, trial, loads, dynamics, false);
+            if armijo(alpha, value) || alpha < 1e-10 {
+                return (alpha, None);
+            }
+            alpha *= 0.5;
+        }
     }
 
     /// The Newton direction p of H p = −∇Φ, and whether H needed a shift. Without
