@@ -231,3 +231,59 @@ fn bench_compares_each_run_with_the_reference_and_writes_the_report() {
     assert!(dir.join("cantilever_elastica.md").exists());
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn bench_measures_against_the_reference_it_is_given() {
+    let dir = std::env::temp_dir().join(format!("gelsim-cli-bench-ref-{}", std::process::id()));
+    let run = |reference: &str| {
+        gelsim()
+            .args([
+                "bench",
+                "launch_configs/cantilever_elastica.yaml",
+                "--duration",
+                "0.02",
+                "--dt",
+                "0.00025",
+                "--segments",
+                "40",
+                "--reference",
+                reference,
+                "--out-dir",
+            ])
+            .arg(&dir)
+            .output()
+            .unwrap()
+    };
+    let result = run("0.00025,40,40");
+    assert!(
+        result.status.success(),
+        "{}",
+        String::from_utf8_lossy(&result.stderr)
+    );
+    let csv = std::fs::read_to_string(dir.join("cantilever_elastica.csv")).unwrap();
+    let rows: Vec<Vec<&str>> = csv.lines().map(|l| l.split(',').collect()).collect();
+    let column = |name: &str| rows[0].iter().position(|h| *h == name).unwrap();
+    let (role, dt, segments, tip) = (
+        column("role"),
+        column("dt_s"),
+        column("segments"),
+        column("tip_err_m"),
+    );
+    assert_eq!(
+        (rows[1][role], rows[1][dt], rows[1][segments]),
+        ("reference", "0.00025", "40")
+    );
+    // Its checks follow it, and the grid point at its very setting reproduces it.
+    assert_eq!((rows[2][dt], rows[2][segments]), ("0.0005", "40"));
+    assert_eq!((rows[3][dt], rows[3][segments]), ("0.00025", "20"));
+    assert_eq!(rows[4][tip].parse::<f64>().unwrap(), 0.0, "{csv}");
+    std::fs::remove_dir_all(&dir).unwrap();
+    // A count that is not whole is refused before anything runs, naming the value.
+    let bad = run("0.00025,2.5,40");
+    let stderr = String::from_utf8_lossy(&bad.stderr);
+    assert!(!bad.status.success());
+    assert!(
+        stderr.contains("--reference segments = 2.5: must be a whole number >= 1"),
+        "{stderr}"
+    );
+}

@@ -67,6 +67,12 @@ impl Grid {
         }
     }
 
+    /// Measure against `reference` instead (its checks follow it).
+    pub fn set_reference(&mut self, reference: Setting, has_chemistry: bool) {
+        self.reference = reference;
+        self.reference_checks = reference_checks(&reference, has_chemistry);
+    }
+
     /// Every setting of the grid, finest step first.
     pub fn settings(&self) -> Vec<Setting> {
         let mut out = Vec::new();

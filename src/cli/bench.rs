@@ -19,6 +19,8 @@ pub struct GridArgs {
     pub segments: Option<Vec<u32>>,
     /// Chemistry layers.
     pub layers: Option<Vec<u32>>,
+    /// The reference's step (s), segments and layers.
+    pub reference: Option<Vec<f64>>,
 }
 
 /// Measure the grid for `path`, print the table, write `<stem>.csv`, `<stem>.md` and
@@ -39,6 +41,9 @@ pub fn bench(path: &Path, args: GridArgs, out_dir: &Path) -> Result<(), Box<dyn 
     grid.dt_s = args.dt_s.unwrap_or(grid.dt_s);
     grid.segments = args.segments.unwrap_or(grid.segments);
     grid.layers = args.layers.unwrap_or(grid.layers);
+    if let Some(r) = args.reference {
+        grid.set_reference(reference_setting(&r)?, has_chemistry);
+    }
     let checks = grid.reference_checks.iter().map(|(_, s)| s);
     for setting in grid
         .settings()
@@ -94,6 +99,29 @@ fn percent(e: Option<f64>) -> String {
 
 fn cpu(run: &Run) -> String {
     run.cpu_s.map_or("n/a".into(), |c| format!("{c:.2}"))
+}
+
+/// The `--reference DT,SEGMENTS,LAYERS` setting; the counts must be whole and positive
+/// (the scene's own checks then bound every value).
+fn reference_setting(values: &[f64]) -> Result<bench::Setting, String> {
+    let count = |name: &str, v: f64| {
+        if v.fract() == 0.0 && v >= 1.0 && v <= f64::from(u32::MAX) {
+            Ok(v as u32)
+        } else {
+            Err(format!("--reference {name} = {v}: must be a whole number >= 1"))
+        }
+    };
+    match values {
+        [dt_s, segments, layers] => Ok(bench::Setting {
+            dt_s: *dt_s,
+            segments: count("segments", *segments)?,
+            layers: count("layers", *layers)?,
+        }),
+        _ => Err(format!(
+            "--reference takes three values, DT_S,SEGMENTS,LAYERS (got {})",
+            values.len()
+        )),
+    }
 }
 
 /// The report as a Markdown table with the reference's values above it.

@@ -173,6 +173,9 @@ enum Command {
         /// Chemistry layers, comma-separated (default: L/4, L/2, L with chemistry).
         #[arg(long, value_delimiter = ',')]
         layers: Option<Vec<u32>>,
+        /// The converged reference as DT_S,SEGMENTS,LAYERS (default: dt/8, 4n, 2L).
+        #[arg(long, value_delimiter = ',', num_args = 1)]
+        reference: Option<Vec<f64>>,
         /// Folder for <scene stem>.csv, .md and .svg.
         #[arg(long, default_value = "benches/reports")]
         out_dir: PathBuf,
@@ -229,6 +232,7 @@ pub fn main() -> ExitCode {
             dt,
             segments,
             layers,
+            reference,
             out_dir,
         } => bench::bench(
             &scene,
@@ -237,6 +241,7 @@ pub fn main() -> ExitCode {
                 dt_s: dt,
                 segments,
                 layers,
+                reference,
             },
             &out_dir,
         ),
