@@ -10,7 +10,7 @@
 //! world rotation increments δφ (R ← exp(δφ) R), ordered [δx, δφ] in 6-vectors.
 
 use super::body::JointParams;
-use super::so3::{log, log_with_left_jacobian_inverse, rotated_vector_hessian, skew};
+use super::so3::{left_jacobian_inverse, log, rotated_vector_hessian, skew};
 use nalgebra::{Matrix3, Matrix6, UnitQuaternion, Vector3, Vector6};
 
 /// A joint's spring for one step: stiffness and rest point in the joint frame.
@@ -73,12 +73,8 @@ pub struct ChildFrame {
 /// Relative rotation (rad) and gap (m) of a joint in its frame.
 pub fn joint_strain(parent: &ParentFrame, child: &ChildFrame) -> (Vector3<f64>, Vector3<f64>) {
     let theta = log(&(parent.frame.inverse() * child.orientation));
-    (theta, gap_in_frame(parent, child))
-}
-
-/// Gap of a joint in its frame, m.
-fn gap_in_frame(parent: &ParentFrame, child: &ChildFrame) -> Vector3<f64> {
-    parent.frame.inverse() * (child.point_m - parent.point_m)
+    let gap = parent.frame.inverse() * (child.point_m - parent.point_m);
+    (theta, gap)
 }
 
 /// Energy, gradient and Gauss–Newton Hessian (plus lever-arm geometric stiffness) of a joint.
@@ -105,14 +101,7 @@ pub fn evaluate_joint(
     child: &ChildFrame,
     derivatives: bool,
 ) -> JointEval {
-    let relative = parent.frame.inverse() * child.orientation;
-    let (theta, jl_inv) = if derivatives {
-        let (theta, jl_inv) = log_with_left_jacobian_inverse(&relative);
-        (theta, Some(jl_inv))
-    } else {
-        (log(&relative), None)
-    };
-    let gap = gap_in_frame(parent, child);
+    let (theta, gap) = joint_strain(parent, child);
     let e_theta = theta - spring.rest_rotation;
     let e_gap = gap - spring.rest_gap_m;
     let k_theta = Matrix3::from_diagonal(&spring.rotational_stiffness);
@@ -126,9 +115,9 @@ pub fn evaluate_joint(
         h_cc: Matrix6::zeros(),
         h_cp: Matrix6::zeros(),
     };
-    let Some(jl_inv) = jl_inv else {
+    if !derivatives {
         return eval;
-    };
+    }
     // The Jacobians of (θ, d) with respect to [δx, δφ] of each side are
     //   θ: child [0, A], parent [0, −A] with A = J_l⁻¹(θ) Fᵀ;
     //   d: child Fᵀ[I, −[a_c]×], parent −Fᵀ[I, −[b]×] with b = a_p + (p_c − p_p).
@@ -139,7 +128,7 @@ pub fn evaluate_joint(
     //   H_pp = [[S, −S[b]], [[b]S, T − [b]S[b]]],
     //   H_cp = [[−S, S[b]], [−[a_c]S, [a_c]S[b] − T]].
     let f = parent.frame.to_rotation_matrix().into_inner();
-    let a = jl_inv * f.transpose();
+    let a = left_jacobian_inverse(&theta) * f.transpose();
     let moment = k_theta * e_theta;
     let force = k_gap * e_gap;
     let f_world = f * force;
@@ -192,7 +181,7 @@ fn blocks(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::so3::{exp, left_jacobian_inverse};
+    use crate::model::so3::exp;
 
     fn frames(x: &[f64; 12]) -> (ParentFrame, ChildFrame) {
         let a_p = Vector3::new(0.002, 0.0, 0.0);

@@ -11,17 +11,6 @@ pub fn skew(v: &Vector3<f64>) -> Matrix3<f64> {
 
 /// exp: rotation vector (rad) → unit quaternion.
 pub fn exp(theta: &Vector3<f64>) -> UnitQuaternion<f64> {
-    let a2 = theta.norm_squared();
-    // Below 0.02 rad (every Newton update and step increment) the series
-    // cos(θ/2) = 1 − θ²/8 + θ⁴/384 − θ⁶/46080 and
-    // sin(θ/2)/θ = ½ − θ²/48 + θ⁴/3840 − θ⁶/645120 are exact to f64 rounding (next terms
-    // θ⁸/10321920 and θ⁸/185794560 < 3e-21) and save the sin and cos.
-    if a2 < 4e-4 {
-        let w = 1.0 - a2 * (0.125 - a2 * (1.0 / 384.0 - a2 / 46080.0));
-        let s = 0.5 - a2 * (1.0 / 48.0 - a2 * (1.0 / 3840.0 - a2 / 645120.0));
-        let v = theta * s;
-        return UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(w, v.x, v.y, v.z));
-    }
     UnitQuaternion::from_scaled_axis(*theta)
 }
 
@@ -43,31 +32,15 @@ pub fn log(q: &UnitQuaternion<f64>) -> Vector3<f64> {
 /// Inverse left Jacobian J_l⁻¹(θ): exp(θ + J_l⁻¹(θ) w) = exp(w) exp(θ) to first order in w.
 pub fn left_jacobian_inverse(theta: &Vector3<f64>) -> Matrix3<f64> {
     let angle = theta.norm();
-    jacobian_from_cot_half(theta, angle, || (1.0 + angle.cos()) / angle.sin())
-}
-
-/// log(q) and J_l⁻¹ at it, with cot(θ/2) = w/|v| read off the quaternion (no sin or cos).
-pub fn log_with_left_jacobian_inverse(q: &UnitQuaternion<f64>) -> (Vector3<f64>, Matrix3<f64>) {
-    let theta = log(q);
-    let angle = theta.norm();
-    let jacobian = jacobian_from_cot_half(&theta, angle, || q.w.abs() / q.imag().norm());
-    (theta, jacobian)
-}
-
-/// I − ½[θ]× + c [θ]×² with c = 1/θ² − cot(θ/2)/(2θ); `cot_half` gives cot(θ/2) and is
-/// called only above 0.03 rad. Below, the series 1/12 + θ²/720 + θ⁴/30240 + θ⁶/1209600
-/// (next term θ⁸/47900160 < 2e-20) is exact to f64 rounding.
-fn jacobian_from_cot_half(
-    theta: &Vector3<f64>,
-    angle: f64,
-    cot_half: impl FnOnce() -> f64,
-) -> Matrix3<f64> {
     let k = skew(theta);
+    // Coefficient of [θ]×²: 1/θ² − (1 + cos θ)/(2 θ sin θ) = 1/θ² − cot(θ/2)/(2θ); its
+    // series below 0.03 rad (1/12 + θ²/720 + θ⁴/30240 + θ⁶/1209600, next term
+    // θ⁸/47900160 < 2e-20) is exact to f64 rounding there and saves the cos and sin.
     let c = if angle < 0.03 {
         let a2 = angle * angle;
         1.0 / 12.0 + a2 * (1.0 / 720.0 + a2 * (1.0 / 30240.0 + a2 / 1209600.0))
     } else {
-        1.0 / (angle * angle) - cot_half() / (2.0 * angle)
+        1.0 / (angle * angle) - (1.0 + angle.cos()) / (2.0 * angle * angle.sin())
     };
     Matrix3::identity() - 0.5 * k + c * k * k
 }
@@ -125,26 +98,6 @@ mod tests {
                     "{angle}"
                 );
             }
-        }
-    }
-
-    /// The small-angle exp agrees with the closed form on both sides of its threshold,
-    /// and the log's Jacobian from the quaternion with the one from the angle.
-    #[test]
-    fn exp_series_and_quaternion_jacobian_match_the_closed_forms() {
-        for angle in [1e-9, 1e-4, 0.0199, 0.0201, 0.3, 2.9] {
-            let theta = Vector3::new(0.6, -0.48, 0.64) * angle;
-            let closed = UnitQuaternion::from_scaled_axis(theta);
-            // A few ulps of the unit quaternion's components.
-            assert!(
-                (exp(&theta).coords - closed.coords).amax() < 1e-15,
-                "{angle}"
-            );
-            let (log_q, jacobian) = log_with_left_jacobian_inverse(&closed);
-            assert!((log_q - log(&closed)).amax() == 0.0);
-            // cot(θ/2) from w/|v| and from (1 + cos θ)/sin θ differ by rounding, ×θ².
-            let from_angle = left_jacobian_inverse(&log_q);
-            assert!((jacobian - from_angle).amax() < 1e-13, "{angle}");
         }
     }
 
