@@ -8,8 +8,8 @@ cd "$(dirname "$0")/.."
 cargo build --release --quiet
 GELSIM="${CARGO_TARGET_DIR:-target}/release/gelsim"
 OUT=benches/reports
-# The walker scene runs 60 s; 20 s (14 field periods) gives the same observables' errors
-# at a third of the cost.
-"$GELSIM" bench launch_configs/walker_floor_lit.yaml --duration 20 --out-dir "$OUT"
+# The walker over its full 60 s: over 20 s its errors differ by up to 5 points (the
+# first cycles still carry the start).
+"$GELSIM" bench launch_configs/walker_floor_lit.yaml --out-dir "$OUT"
 "$GELSIM" bench launch_configs/swimmer_lit.yaml --out-dir "$OUT"
 "$GELSIM" bench launch_configs/cantilever_elastica.yaml --out-dir "$OUT"

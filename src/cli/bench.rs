@@ -108,7 +108,9 @@ fn reference_setting(values: &[f64]) -> Result<bench::Setting, String> {
         if v.fract() == 0.0 && v >= 1.0 && v <= f64::from(u32::MAX) {
             Ok(v as u32)
         } else {
-            Err(format!("--reference {name} = {v}: must be a whole number >= 1"))
+            Err(format!(
+                "--reference {name} = {v}: must be a whole number >= 1"
+            ))
         }
     };
     match values {
