@@ -177,3 +177,34 @@ fn no_solids_means_no_contact_model() {
     assert!(!sim.submodels().self_contact.active);
     assert!(sim.contacts().is_empty());
 }
+
+/// Newton converges on every step of the shipped lit walker's minute, though its arm tips
+/// keep crossing the narrow stick zone of their regularised friction (the Huber kink, ε =
+/// v_slip·dt = 50 nm) as it rocks. Halving the line search's step there left Newton
+/// zigzagging across the kink: one step (t = 29.105 s) used all 50 iterations and ended
+/// 3e-4 piece lengths from its solution, and 814 took 9 or more. The search now brackets
+/// the root of dΦ/dα, which puts the iterate in the zone; the bound is the solver's own
+/// iteration limit (`solver.max_newton_iterations`), what "converged" means.
+#[test]
+fn newton_converges_on_every_step_of_the_rocking_walker() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/launch_configs/walker_floor_lit.yaml"
+    );
+    let scene = Scene::load(std::path::Path::new(path)).unwrap();
+    let mut sim = Simulation::from_scene(&scene).unwrap();
+    let (mut steps, mut most) = (0, 0);
+    while sim.time_s() < scene.duration_s - 1e-9 {
+        let stats = sim.step().unwrap();
+        assert!(
+            stats.converged,
+            "step {steps} (t = {:.3} s): {} iterations, update {:.2e}",
+            sim.time_s(),
+            stats.iterations,
+            stats.update_norm
+        );
+        steps += 1;
+        most = most.max(stats.iterations);
+    }
+    eprintln!("{steps} steps, at most {most} Newton iterations");
+}
