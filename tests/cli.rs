@@ -172,6 +172,61 @@ fn every_shipped_scene_runs_with_the_submodels_it_needs() {
     }
 }
 
+/// A `gelsim bench` CSV report: its text, its cells, and the columns the tests read.
+struct BenchCsv {
+    text: String,
+    rows: Vec<Vec<String>>,
+    role: usize,
+    dt: usize,
+    segments: usize,
+    tip: usize,
+}
+
+impl BenchCsv {
+    fn read(path: &Path) -> Self {
+        let text = std::fs::read_to_string(path).unwrap();
+        let rows: Vec<Vec<String>> = text
+            .lines()
+            .map(|l| l.split(',').map(str::to_owned).collect())
+            .collect();
+        let column = |name: &str| rows[0].iter().position(|h| h == name).unwrap();
+        let (role, dt, segments, tip) = (
+            column("role"),
+            column("dt_s"),
+            column("segments"),
+            column("tip_err_m"),
+        );
+        BenchCsv {
+            text,
+            rows,
+            role,
+            dt,
+            segments,
+            tip,
+        }
+    }
+
+    fn cell(&self, row: usize, column: usize) -> &str {
+        &self.rows[row][column]
+    }
+
+    fn role(&self, row: usize) -> &str {
+        self.cell(row, self.role)
+    }
+
+    fn dt(&self, row: usize) -> &str {
+        self.cell(row, self.dt)
+    }
+
+    fn segments(&self, row: usize) -> &str {
+        self.cell(row, self.segments)
+    }
+
+    fn tip_err(&self, row: usize) -> f64 {
+        self.cell(row, self.tip).parse().unwrap()
+    }
+}
+
 #[test]
 fn bench_compares_each_run_with_the_reference_and_writes_the_report() {
     let dir = std::env::temp_dir().join(format!("gelsim-cli-bench-{}", std::process::id()));
@@ -199,33 +254,24 @@ fn bench_compares_each_run_with_the_reference_and_writes_the_report() {
         String::from_utf8_lossy(&result.stderr)
     );
     assert!(stdout.contains("| dt (ms) | segments |"), "{stdout}");
-    let csv = std::fs::read_to_string(dir.join("cantilever_elastica.csv")).unwrap();
-    let rows: Vec<Vec<&str>> = csv.lines().map(|l| l.split(',').collect()).collect();
-    let column = |name: &str| rows[0].iter().position(|h| *h == name).unwrap();
-    let (role, dt, segments, tip) = (
-        column("role"),
-        column("dt_s"),
-        column("segments"),
-        column("tip_err_m"),
-    );
-    assert_eq!(rows.len(), 6, "{csv}");
-    assert_eq!((rows[1][role], rows[1][segments]), ("reference", "80"));
-    assert_eq!(rows[1][tip], "", "the reference has no error");
-    let tip_err = |row: &[&str]| row[tip].parse::<f64>().unwrap();
+    let csv = BenchCsv::read(&dir.join("cantilever_elastica.csv"));
+    assert_eq!(csv.rows.len(), 6, "{}", csv.text);
+    assert_eq!((csv.role(1), csv.segments(1)), ("reference", "80"));
+    assert_eq!(csv.cell(1, csv.tip), "", "the reference has no error");
     // The reference coarsened once in each resolution (no layers: no chemistry here),
     // each measured against it.
     assert_eq!(
-        (rows[2][role], rows[2][dt], rows[2][segments]),
+        (csv.role(2), csv.dt(2), csv.segments(2)),
         ("reference_check_step_doubled", "0.00025", "80")
     );
     assert_eq!(
-        (rows[3][role], rows[3][dt], rows[3][segments]),
+        (csv.role(3), csv.dt(3), csv.segments(3)),
         ("reference_check_segments_halved", "0.000125", "40")
     );
-    assert!(tip_err(&rows[2]) > 0.0 && tip_err(&rows[3]) > 0.0);
+    assert!(csv.tip_err(2) > 0.0 && csv.tip_err(3) > 0.0);
     assert!(stdout.contains("Reference check: the reference coarsened once moves by"));
-    assert_eq!((rows[4][segments], tip_err(&rows[4]) > 1e-9), ("5", true));
-    assert_eq!((rows[5][segments], tip_err(&rows[5])), ("80", 0.0));
+    assert_eq!((csv.segments(4), csv.tip_err(4) > 1e-9), ("5", true));
+    assert_eq!((csv.segments(5), csv.tip_err(5)), ("80", 0.0));
     let svg = std::fs::read_to_string(dir.join("cantilever_elastica.svg")).unwrap();
     assert!(svg.starts_with("<svg") && svg.matches("<circle").count() >= 2);
     assert!(dir.join("cantilever_elastica.md").exists());
@@ -260,23 +306,15 @@ fn bench_measures_against_the_reference_it_is_given() {
         "{}",
         String::from_utf8_lossy(&result.stderr)
     );
-    let csv = std::fs::read_to_string(dir.join("cantilever_elastica.csv")).unwrap();
-    let rows: Vec<Vec<&str>> = csv.lines().map(|l| l.split(',').collect()).collect();
-    let column = |name: &str| rows[0].iter().position(|h| *h == name).unwrap();
-    let (role, dt, segments, tip) = (
-        column("role"),
-        column("dt_s"),
-        column("segments"),
-        column("tip_err_m"),
-    );
+    let csv = BenchCsv::read(&dir.join("cantilever_elastica.csv"));
     assert_eq!(
-        (rows[1][role], rows[1][dt], rows[1][segments]),
+        (csv.role(1), csv.dt(1), csv.segments(1)),
         ("reference", "0.00025", "40")
     );
     // Its checks follow it, and the grid point at its very setting reproduces it.
-    assert_eq!((rows[2][dt], rows[2][segments]), ("0.0005", "40"));
-    assert_eq!((rows[3][dt], rows[3][segments]), ("0.00025", "20"));
-    assert_eq!(rows[4][tip].parse::<f64>().unwrap(), 0.0, "{csv}");
+    assert_eq!((csv.dt(2), csv.segments(2)), ("0.0005", "40"));
+    assert_eq!((csv.dt(3), csv.segments(3)), ("0.00025", "20"));
+    assert_eq!(csv.tip_err(4), 0.0, "{}", csv.text);
     std::fs::remove_dir_all(&dir).unwrap();
     // A count that is not whole is refused before anything runs, naming the value.
     let bad = run("0.00025,2.5,40");

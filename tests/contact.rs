@@ -1,6 +1,8 @@
 //! rapier-detected contact resolved inside the implicit step: resting, Coulomb sliding
 //! and sticking on an incline, box obstacles.
 
+mod common;
+
 use gelsim::scene::Scene;
 use gelsim::sim::Simulation;
 
@@ -187,11 +189,7 @@ fn no_solids_means_no_contact_model() {
 /// iteration limit (`solver.max_newton_iterations`), what "converged" means.
 #[test]
 fn newton_converges_on_every_step_of_the_rocking_walker() {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/launch_configs/walker_floor_lit.yaml"
-    );
-    let scene = Scene::load(std::path::Path::new(path)).unwrap();
+    let scene = common::shipped_scene("walker_floor_lit", &[]);
     let mut sim = Simulation::from_scene(&scene).unwrap();
     let (mut steps, mut most) = (0, 0);
     while sim.time_s() < scene.duration_s - 1e-9 {
