@@ -11,9 +11,14 @@ const G: f64 = 9.80665;
 /// A dark, field-free single-piece plate (10 × 5 × 0.5 mm, sp1 gel) in a scene with the
 /// given environment block.
 fn plate_scene(environment: &str, dt_s: f64) -> Simulation {
+    strip_scene(environment, dt_s, 1)
+}
+
+/// The plate cut into `segments` pieces along its length.
+fn strip_scene(environment: &str, dt_s: f64, segments: u32) -> Simulation {
     let text = format!(
         "name: plate\nduration_s: 1\n\
-         robot: {{kind: strip, length_m: 0.01, width_m: 0.005, thickness_m: 0.0005, segments: 1}}\n\
+         robot: {{kind: strip, length_m: 0.01, width_m: 0.005, thickness_m: 0.0005, segments: {segments}}}\n\
          material: {{preset: sp1}}\n\
          environment: {environment}\n\
          solver: {{dt_s: {dt_s}}}\n"
@@ -61,8 +66,8 @@ fn weight_n(sim: &Simulation) -> f64 {
     sim.body().mass_kg() * G
 }
 
-/// On a flat floor the plate settles on its four bottom corners: the penalty force
-/// carries the weight, so it sinks W / (4k).
+/// On a flat floor the plate settles on its four bottom corners, which share the face's
+/// penalty stiffness k_A·A: it sinks W / (k_A·A).
 #[test]
 fn resting_plate_sinks_by_weight_over_stiffness() {
     let mut sim = plate_scene("{floor: {}}", 1e-3);
@@ -73,11 +78,11 @@ fn resting_plate_sinks_by_weight_over_stiffness() {
         4,
         "a box on a plane touches at 4 corners"
     );
-    let k = 100.0; // solver default contact_stiffness_n_per_m
-    let sink = weight_n(&sim) / (4.0 * k);
+    let k_per_area = 6.4e8; // solver default contact_stiffness_n_per_m3
+    let sink = weight_n(&sim) / (k_per_area * 0.01 * 0.005);
     let z = sim.observe().centroid_m[2];
     let expected = 0.25e-3 - sink;
-    // BDF2, L-stable like backward Euler, has damped the normal mode (ω·dt ≈ 2.3) to
+    // BDF2, L-stable like backward Euler, has damped the normal mode (ω·dt ≈ 36) to
     // rounding after 500 steps; the Newton tolerance (1e-9 of the piece length) bounds
     // the rest.
     assert!(
@@ -89,6 +94,27 @@ fn resting_plate_sinks_by_weight_over_stiffness() {
         obs.orientation_xyzw[3] > 1.0 - 1e-12,
         "the plate stays level"
     );
+}
+
+/// The floor's stiffness per face area does not depend on how finely the sheet is cut:
+/// the plate in 1, 2, 4 and 8 pieces (4 corners each, each corner ≥ k_A·A/4 with the
+/// per-point floor of 100 N/m below that down to 0.16 mm² pieces) sinks W / (k_A·A).
+#[test]
+fn a_flat_sheet_sinks_as_far_however_finely_it_is_cut() {
+    let k_per_area = 6.4e8; // solver default contact_stiffness_n_per_m3
+    for segments in [1, 2, 4, 8] {
+        let mut sim = strip_scene("{floor: {}}", 1e-3, segments);
+        sim.run_until(0.5, |_| {}).unwrap();
+        assert_eq!(sim.contacts().len(), 4 * segments as usize);
+        let sink = weight_n(&sim) / (k_per_area * 0.01 * 0.005);
+        let z = sim.observe().centroid_m[2];
+        // As in the one-piece case: the normal mode has decayed, the Newton tolerance
+        // bounds the rest.
+        assert!(
+            (z - (0.25e-3 - sink)).abs() < 1e-3 * sink,
+            "{segments} pieces: z = {z}, sink {sink}"
+        );
+    }
 }
 
 /// Velocity along the slope, m/s (positive uphill), from the last step.

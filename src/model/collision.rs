@@ -441,7 +441,16 @@ impl CollisionWorld {
             } else {
                 (GEL_ON_GEL_FRICTION, None)
             };
+            // The smaller of the two faces bounds the area that can touch.
+            let face_area = |i: usize| lengths_m[i] * body.segments[i].width_m;
+            let contact_area_m2 = if other_tag >= OBSTACLE_TAG {
+                face_area(piece)
+            } else {
+                face_area(piece).min(face_area(other_tag as usize))
+            };
             for manifold in &rigid.manifolds {
+                let stiffness_n_per_m =
+                    law.point_stiffness_n_per_m(contact_area_m2, manifold.points.len());
                 // rapier's local_n1 points from collider 1 towards collider 2.
                 let n1 = from_glam(manifold.local_n1);
                 let frame1 = if flipped {
@@ -470,12 +479,13 @@ impl CollisionWorld {
                         partner,
                         normal: normal.normalize(),
                         friction,
+                        stiffness_n_per_m,
                         lagged_normal_force_n: 0.0,
                         squeeze_n_s_per_m: 0.0,
                         film_inflow_m_per_s: 0.0,
                     };
                     let gap = point.gap_m(&config.position_m, &config.orientation);
-                    point.lagged_normal_force_n = law.stiffness_n_per_m * (-gap).max(0.0);
+                    point.lagged_normal_force_n = stiffness_n_per_m * (-gap).max(0.0);
                     if let Some(mu) = law.film_viscosity_pa_s {
                         let seg = &body.segments[piece];
                         // The film under a face tilted to the solid is a wedge: take its

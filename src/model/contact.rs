@@ -8,7 +8,8 @@
 //! x_b its partner (a point on another piece, or fixed on an obstacle), n the normal
 //! pointing from b to a:
 //! - gap g = n·(x_a − x_b); normal energy ½ k min(g, 0)² (restitution 0: backward Euler
-//!   removes the approach velocity);
+//!   removes the approach velocity), with k at least a floor per point and at least a
+//!   corner's share of a stiffness per face area ([`ContactLaw::point_stiffness_n_per_m`]);
 //! - slip u = Pₜ[(x_a − x_a⁰) − (x_b − x_b⁰)] over the step, Pₜ = I − n nᵀ; friction
 //!   dissipation μ N⁰ h_ε(|u|) with N⁰ the normal force at the step start (lagged, as in
 //!   incremental-potential contact) and h_ε the Huber function with ε = v_slip·dt: a
@@ -25,12 +26,30 @@ use nalgebra::{Matrix3, Matrix6, UnitQuaternion, Vector3, Vector6};
 /// Penalty and friction constants shared by every contact.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ContactLaw {
-    /// Normal penalty stiffness per contact point, N/m.
+    /// Least normal penalty stiffness of a contact point, N/m.
     pub stiffness_n_per_m: f64,
+    /// Least normal penalty stiffness under a face per unit of its area, N/m³ (Pa of
+    /// contact pressure per m of penetration).
+    pub stiffness_n_per_m3: f64,
     /// Slip speed below which friction acts as a stiff viscous stick, m/s.
     pub slip_speed_m_per_s: f64,
     /// Viscosity of the liquid film between gel and solid, Pa·s; `None` when dry.
     pub film_viscosity_pa_s: Option<f64>,
+}
+
+impl ContactLaw {
+    /// Penalty stiffness of one of the `points` points of a contact manifold whose
+    /// smaller face is `face_area_m2`, N/m: the larger of the per-point floor and a
+    /// corner's share of the face's stiffness per area, k_A·A/4 (points beyond a face's
+    /// four corners share all of k_A·A). Each bound keeps the penetration small on its
+    /// own scale: the per-point one under a tip or an edge, whose force does not grow
+    /// with the piece, the per-area one under a face lying flat, whose weight does. With
+    /// the per-point bound alone, cutting a sheet into half as many pieces halved the
+    /// floor's stiffness under it.
+    pub fn point_stiffness_n_per_m(&self, face_area_m2: f64, points: usize) -> f64 {
+        let corner_share = self.stiffness_n_per_m3 * face_area_m2 / points.max(4) as f64;
+        self.stiffness_n_per_m.max(corner_share)
+    }
 }
 
 /// Where the partner point of a contact lives.
@@ -60,6 +79,9 @@ pub struct ContactPoint {
     pub normal: Vector3<f64>,
     /// Coulomb friction coefficient μ.
     pub friction: f64,
+    /// Normal penalty stiffness of this point, N/m
+    /// ([`ContactLaw::point_stiffness_n_per_m`]).
+    pub stiffness_n_per_m: f64,
     /// Normal force at the step start, N (≥ 0; lags the friction bound by one step).
     pub lagged_normal_force_n: f64,
     /// Squeeze-film damping of the normal gap rate at this point, N·s/m (0 when dry;
@@ -200,7 +222,7 @@ impl ContactPoint {
         let mut force_grad = Vector3::zeros();
         let mut hess = Matrix3::zeros();
         if gap < 0.0 {
-            let k = law.stiffness_n_per_m;
+            let k = self.stiffness_n_per_m;
             energy += 0.5 * k * gap * gap;
             force_grad += k * gap * n;
             hess += k * n * n.transpose();
@@ -277,6 +299,7 @@ mod tests {
             partner: Partner::Fixed(Vector3::new(0.0, 0.0, 0.0)),
             normal: Vector3::z(),
             friction: 2.0,
+            stiffness_n_per_m: 50.0,
             lagged_normal_force_n: 0.3,
             squeeze_n_s_per_m: 0.02,
             film_inflow_m_per_s: 0.0,
@@ -288,6 +311,7 @@ mod tests {
     fn gradient_matches_finite_differences() {
         let law = ContactLaw {
             stiffness_n_per_m: 50.0,
+            stiffness_n_per_m3: 5e7,
             slip_speed_m_per_s: 1e-3,
             film_viscosity_pa_s: None,
         };
@@ -369,6 +393,7 @@ mod tests {
         );
         let law = ContactLaw {
             stiffness_n_per_m: 50.0,
+            stiffness_n_per_m3: 5e7,
             slip_speed_m_per_s: 1e-3,
             film_viscosity_pa_s: Some(1e-3),
         };
@@ -396,6 +421,7 @@ mod tests {
     fn separated_contact_is_inert() {
         let law = ContactLaw {
             stiffness_n_per_m: 50.0,
+            stiffness_n_per_m3: 5e7,
             slip_speed_m_per_s: 1e-3,
             film_viscosity_pa_s: None,
         };

@@ -11,6 +11,8 @@ const CHEMISTRY_DT_MIN_S: f64 = 1e-6;
 const CHEMISTRY_DT_MAX_S: f64 = 100.0;
 /// Contact penalty stiffness per point, N/m.
 const CONTACT_STIFFNESS_N_PER_M: Range = Range::open_closed(0.0, 1e9, "N/m");
+/// Contact penalty stiffness per unit of face area, N/m³ (1e15: 1e9 N/m on 1 mm²).
+const CONTACT_STIFFNESS_N_PER_M3: Range = Range::open_closed(0.0, 1e15, "N/m³");
 /// Friction slip (creep) speed, m/s.
 const SLIP_SPEED_M_PER_S: Range = Range::open_closed(0.0, 1.0, "m/s");
 /// Newton residual tolerance, dimensionless.
@@ -33,9 +35,16 @@ pub struct Solver {
     pub newton_tolerance: f64,
     /// Newton iteration limit, 1..=1000; default 50.
     pub max_newton_iterations: u32,
-    /// Contact penalty stiffness per contact point, N/m, (0, 1e9]; default 100
+    /// Least contact penalty stiffness of a contact point, N/m, (0, 1e9]; default 100
     /// (a 50 mg robot resting on four points sinks 1.2 µm).
     pub contact_stiffness_n_per_m: f64,
+    /// Least contact penalty stiffness under a face per unit of its area, N/m³ (Pa of
+    /// contact pressure per m of penetration), (0, 1e15]; default 6.4e8, at which a
+    /// 0.5 mm gel sheet lying flat in air sinks 8 nm. Each corner of a face gets at least
+    /// a quarter of k_A × area, so that a sheet cut into fewer, larger pieces rests on as
+    /// stiff a floor; the default meets the per-point 100 N/m at the 0.42 × 1.5 mm limb
+    /// pieces of the shipped walkers, where both bounds hold alike.
+    pub contact_stiffness_n_per_m3: f64,
     /// Friction regularisation: a sticking point creeps at most at this speed, m/s,
     /// (0, 1]; default 1e-5 (1 % of a 1 mm/s gait).
     pub slip_speed_m_per_s: f64,
@@ -69,6 +78,7 @@ impl Default for Solver {
             newton_tolerance: 1e-9,
             max_newton_iterations: 50,
             contact_stiffness_n_per_m: 100.0,
+            contact_stiffness_n_per_m3: 6.4e8,
             slip_speed_m_per_s: 1e-5,
             integrator: Integrator::default(),
         }
@@ -97,6 +107,11 @@ impl Solver {
             "contact_stiffness_n_per_m",
             self.contact_stiffness_n_per_m,
             CONTACT_STIFFNESS_N_PER_M,
+        );
+        c.range(
+            "contact_stiffness_n_per_m3",
+            self.contact_stiffness_n_per_m3,
+            CONTACT_STIFFNESS_N_PER_M3,
         );
         c.range(
             "slip_speed_m_per_s",

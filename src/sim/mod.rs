@@ -194,6 +194,7 @@ impl Simulation {
             contacts: Vec::new(),
             contact_law: ContactLaw {
                 stiffness_n_per_m: scene.solver.contact_stiffness_n_per_m,
+                stiffness_n_per_m3: scene.solver.contact_stiffness_n_per_m3,
                 slip_speed_m_per_s: scene.solver.slip_speed_m_per_s,
                 film_viscosity_pa_s: fluid.as_ref().map(|f| f.medium.viscosity_pa_s),
             },
