@@ -34,5 +34,8 @@ environment:
   floor: {friction: 5}
   medium: {kind: water}
 solver:
-  dt_s: 0.005
+  # Half the SP1 walkers' 5 ms: its arms curl to ≈ 1400 1/m. At 5 ms the hour is
+  # bistable (README: a run may roll on its arms for the whole hour instead of
+  # stopping); at 2.5 and 1.25 ms every run tried stops.
+  dt_s: 0.0025
   chemistry_dt_s: 0.5

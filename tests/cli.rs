@@ -73,8 +73,13 @@ fn check_reports_submodels_for_every_shipped_scene() {
         ] {
             assert!(stdout.contains(name), "{}: {stdout}", path.display());
         }
-        // `solver.integrator: auto` (no shipped scene sets another) resolves to BDF2.
-        assert!(stdout.contains("(bdf2)"), "{}: {stdout}", path.display());
+        // `solver.integrator: auto` (no shipped scene sets another) resolves to BDF2
+        // with its contact-event sub-steps.
+        assert!(
+            stdout.contains("(bdf2, steps where contacts change cut into 0.25, 0.25, 0.5 of dt)"),
+            "{}: {stdout}",
+            path.display()
+        );
     }
 }
 

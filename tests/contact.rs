@@ -26,16 +26,18 @@ fn strip_scene(environment: &str, dt_s: f64, segments: u32) -> Simulation {
     Simulation::from_scene(&Scene::from_yaml_str(&text).unwrap()).unwrap()
 }
 
-/// BDF2 (the `auto` integrator) runs while the plate falls, falls back to backward Euler
-/// on the step after its corners start to press on the floor (its velocity jumps
+/// BDF2 (`solver.integrator: bdf2`) runs while the plate falls, falls back to backward
+/// Euler on the step after its corners start to press on the floor (its velocity jumps
 /// there: BDF2's two-step history does not hold across it), and runs again once the
-/// same corners keep pressing.
+/// same corners keep pressing. (`auto` cuts that step into sub-steps, each detecting the
+/// contacts anew, so `contacts()` would list the last sub-step's.)
 #[test]
 fn bdf2_falls_back_to_backward_euler_only_when_the_pressing_contacts_change() {
     let text = "name: drop\nduration_s: 1\n\
          robot: {kind: strip, length_m: 0.01, width_m: 0.005, thickness_m: 0.0005, \
          segments: 1, position_m: [0, 0, 0.0005]}\n\
-         material: {preset: sp1}\nenvironment: {floor: {}}\nsolver: {dt_s: 0.001}\n";
+         material: {preset: sp1}\nenvironment: {floor: {}}\n\
+         solver: {dt_s: 0.001, integrator: bdf2}\n";
     let mut sim = Simulation::from_scene(&Scene::from_yaml_str(text).unwrap()).unwrap();
     // (sim time at the step start, pressing at the step start, second order); a step's
     // contacts are detected at its start and then listed by `contacts()`.
@@ -51,7 +53,7 @@ fn bdf2_falls_back_to_backward_euler_only_when_the_pressing_contacts_change() {
     assert!(landing > 5, "lands at step {landing}");
     assert!(steps[1..landing].iter().all(|s| s.2), "BDF2 in free fall");
     assert!(!steps[landing].2, "backward Euler on the landing step");
-    // Resting on its four corners over the last 0.25 s (the penalty mode, ω·dt ≈ 2.3,
+    // Resting on its four corners over the last 0.25 s (the penalty mode, ω·dt ≈ 36,
     // has long decayed): BDF2 throughout.
     let resting = steps.iter().filter(|s| s.0 >= 0.25);
     assert!(resting.clone().all(|s| s.1 && s.2), "BDF2 while resting");

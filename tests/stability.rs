@@ -437,23 +437,31 @@ fn two_hundred_segments_per_limb() {
 }
 
 /// 20 ms steps (4× the shipped 5 ms) for the lit walker on its floor in water under the
-/// rotating field, 3 s. Passes on **convergence when dt halves** of the leg span at 3 s
-/// (20, 10, 5 ms): contact and lagged friction are resolved inside the implicit step, so
-/// the coarse step is still consistent.
+/// rotating field, 3 s. Passes on **convergence when dt halves** of the leg span at 3 s:
+/// its errors at 20 and 10 ms against 0.625 ms must shrink at order ≥ 0.5, as in
+/// [`assert_converges`] (contact and lagged friction are resolved inside the implicit
+/// step, so the coarse step is still consistent). Measured against a fine run, not as
+/// successive differences: the span at one instant wobbles by ≈ 0.1 µm (1e-5 of it)
+/// with the step below 5 ms, as the landings' ±4 µm spikes of the span shift by a
+/// fraction of a millisecond, so a difference between 10 and 5 ms is at that floor.
 #[test]
 fn twenty_millisecond_steps_converge() {
-    let (values, order) = dt_convergence(
-        |dt| {
-            shipped_scene(
-                "walker_floor_lit",
-                &[("dt_s: 0.005", &format!("dt_s: {dt}"))],
-            )
-        },
-        0.02,
-        3.0,
-        |sim| sim.observe().leg_span_m,
+    let span_at = |dt: f64| {
+        let scene = shipped_scene(
+            "walker_floor_lit",
+            &[("dt_s: 0.005", &format!("dt_s: {dt}"))],
+        );
+        run_converged(&scene, 3.0, |_| {}).observe().leg_span_m
+    };
+    let reference = span_at(0.000625);
+    let values = [span_at(0.02), span_at(0.01)];
+    let errors = values.map(|v| (v - reference).abs());
+    let order = (errors[0] / errors[1]).log2();
+    eprintln!(
+        "20 ms steps: errors at 20 and 10 ms {:.3e}, {:.3e} m against 0.625 ms",
+        errors[0], errors[1]
     );
-    assert_converges("20 ms steps", values, order);
+    assert_converges("20 ms steps", [values[0], values[1], reference], order);
 }
 
 /// Steep incline with high friction: the dark, field-free walker in water on a 60°

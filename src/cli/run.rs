@@ -56,7 +56,7 @@ pub fn check(path: &Path) -> Result<(), Box<dyn Error>> {
         sim.body().segments.len(),
         sim.body().joints.len(),
         sim.dt_s(),
-        sim.scheme(),
+        sim.scheme_description(),
         scene.duration_s
     );
     println!("sub-models:");
@@ -133,7 +133,7 @@ pub fn run(
         "scene \"{}\": {duration_s} s of sim time, dt {} s ({}); sub-models:",
         scene.name,
         sim.dt_s(),
-        sim.scheme()
+        sim.scheme_description()
     );
     eprint!("{}", sim.submodels());
     let mut trace = trace

@@ -10,7 +10,8 @@
 //! BDF2 is the same minimisation with another start: (3qₙ₊₁ − 4qₙ + qₙ₋₁)/(2dt) = vₙ₊₁
 //! and (3vₙ₊₁ − 4vₙ + vₙ₋₁)/(2dt) = aₙ₊₁ read qₙ₊₁ − q̃ = h vₙ₊₁, vₙ₊₁ − ṽ = h aₙ₊₁ with
 //! h = 2dt/3, q̃ = qₙ + (qₙ − qₙ₋₁)/3 and ṽ = vₙ + (vₙ − vₙ₋₁)/3: a backward-Euler step of
-//! length h from (q̃, ṽ) ([`Scheme::Bdf2`]).
+//! length h from (q̃, ṽ) ([`Scheme::Bdf2`]); after a step of another length the 1/3 and
+//! 2/3 are those of variable-step BDF2 ([`Bdf2Weights`]).
 //! Rotations use world increments and the exact log-map gradient; gyroscopic torques of
 //! the thin segments are neglected.
 //! The Newton matrix is block-tree structured and solved in O(N) ([`BlockTree`]);
@@ -95,11 +96,13 @@ pub enum Dynamics {
 pub enum Scheme {
     /// First order, L-stable, dissipates O(dt) of the motion's energy.
     BackwardEuler,
-    /// Second order (BDF2), A- and L-stable; a step falls back to backward Euler when
-    /// the pairs in contact changed since the step before (a landing or a lift-off:
-    /// BDF2's history does not hold across the velocity jump of an impact), on the
-    /// first step, after a step of another length and after [`Stepper::forget_history`].
-    /// Pieces that stay in contact (a standing foot) keep BDF2.
+    /// Second order (BDF2, variable-step: a step may be up to
+    /// [`MAX_BDF2_STEP_RATIO`] times the one before), A- and L-stable; a step falls back
+    /// to backward Euler when the pairs in contact changed since the step before (a
+    /// landing or a lift-off: BDF2's history does not hold across the velocity jump of
+    /// an impact; [`Stepper::contact_event`] tells beforehand), on the first step, after
+    /// a step more than that ratio shorter and after [`Stepper::forget_history`]. Pieces
+    /// that stay in contact (a standing foot) keep BDF2.
     Bdf2,
 }
 
@@ -110,6 +113,39 @@ impl std::fmt::Display for Scheme {
             Scheme::BackwardEuler => "backward_euler",
             Scheme::Bdf2 => "bdf2",
         })
+    }
+}
+
+/// Largest ratio of a BDF2 step to the step before: variable-step BDF2 is zero-stable
+/// below 1 + √2 (Grigorieff 1983); 2 keeps a margin and lets a run return from
+/// quarter steps to its step in two doublings.
+pub const MAX_BDF2_STEP_RATIO: f64 = 2.0;
+
+/// How a BDF2 step of dt is cut where the pairs pressing on a solid change (a landing
+/// or a lift-off), as fractions of dt: backward Euler, first order, over a quarter step
+/// only, then BDF2 over a quarter and a half, and the next step of dt at ratio 2. The
+/// impact's first-order error, once per contact event, shrinks 16-fold for two more
+/// solves of Newton on each such step ([`Stepper::contact_event`]).
+pub const CONTACT_EVENT_SUBSTEPS: [f64; 3] = [0.25, 0.25, 0.5];
+
+/// Weights of a variable-step BDF2 step of ω times the step before (Hairer, Nørsett &
+/// Wanner I, §III.5): y₊ = yₙ + a (yₙ − yₙ₋₁) + h f(y₊) with a = ω²/(1+2ω) and
+/// h = (1+ω)/(1+2ω)·dt; a = 1/3 and h = 2 dt/3 at equal steps.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Bdf2Weights {
+    /// a, dimensionless.
+    extrapolation: f64,
+    /// h / dt, dimensionless.
+    step_fraction: f64,
+}
+
+impl Bdf2Weights {
+    fn for_ratio(ratio: f64) -> Self {
+        let denominator = 1.0 + 2.0 * ratio;
+        Bdf2Weights {
+            extrapolation: ratio * ratio / denominator,
+            step_fraction: (1.0 + ratio) / denominator,
+        }
     }
 }
 
@@ -140,6 +176,29 @@ pub struct StepStats {
     pub regularised: bool,
     /// Whether the step was BDF2 (false: backward Euler, or a quasi-static solve).
     pub second_order: bool,
+}
+
+impl StepStats {
+    /// The stats of a step taken as the sub-steps `self` then `next`: iterations add
+    /// up, it converged and was second order only if both were, the norms are the
+    /// larger (NaN if either is).
+    pub fn then(self, next: StepStats) -> StepStats {
+        let larger = |a: f64, b: f64| {
+            if a.is_nan() || b.is_nan() {
+                f64::NAN
+            } else {
+                a.max(b)
+            }
+        };
+        StepStats {
+            iterations: self.iterations + next.iterations,
+            converged: self.converged && next.converged,
+            update_norm: larger(self.update_norm, next.update_norm),
+            residual: larger(self.residual, next.residual),
+            regularised: self.regularised || next.regularised,
+            second_order: self.second_order && next.second_order,
+        }
+    }
 }
 
 /// Quantities of the body that change only when the rest shape changes.
@@ -236,7 +295,8 @@ pub fn energy(body: &Body, mech: &Mechanics, state: &BodyState, loads: &Loads) -
 
 /// Step-start data: predicted pose, frozen world inertia, damped joint springs.
 struct StepFrame {
-    /// Length of the equivalent backward-Euler step, s: dt, or 2dt/3 for BDF2.
+    /// Length of the equivalent backward-Euler step, s: dt, or 2dt/3 for BDF2 at equal
+    /// steps.
     h_s: f64,
     /// Pose the step's displacement is measured from: qₙ, or BDF2's q̃.
     start: Configuration,
@@ -309,9 +369,9 @@ type PressingPair = (usize, Option<usize>);
 
 /// The distinct pairs that press (penetrate, so carry a normal force) at the step start,
 /// in detection order (listed by piece, then partner).
-fn pressing_pairs(loads: &Loads) -> Vec<PressingPair> {
+fn pressing_pairs(contacts: &[ContactPoint]) -> Vec<PressingPair> {
     let mut pairs: Vec<PressingPair> = Vec::new();
-    for c in loads.contact.iter().flat_map(|c| c.points) {
+    for c in contacts {
         let pair = (c.piece, c.partner_piece());
         if c.lagged_normal_force_n > 0.0 && !pairs.contains(&pair) {
             pairs.push(pair);
@@ -352,7 +412,7 @@ impl Stepper {
         let touching = loads.contact.is_some_and(|c| !c.points.is_empty());
         // Only BDF2 compares them (backward Euler keeps no history).
         let pressing = if self.scheme == Scheme::Bdf2 {
-            pressing_pairs(loads)
+            pressing_pairs(loads.contact.map_or(&[], |c| c.points))
         } else {
             Vec::new()
         };
@@ -361,14 +421,14 @@ impl Stepper {
             self.scheme == Scheme::Bdf2
                 && dynamics == Dynamics::Inertial
                 && p.pressing == pressing
-                && p.dt_s == dt_s
+                && dt_s <= MAX_BDF2_STEP_RATIO * p.dt_s
         });
         let frame = self.step_frame(
             body,
             mech,
             damping_time_s,
             state,
-            history.map(|p| &p.state),
+            history.map(|p| (&p.state, Bdf2Weights::for_ratio(dt_s / p.dt_s))),
             loads,
             dt_s,
             dynamics,
@@ -480,6 +540,17 @@ impl Stepper {
         stats
     }
 
+    /// Whether a BDF2 step from here under `contacts` would fall back to backward Euler
+    /// because the pairs pressing on a solid changed since the step before (a landing or
+    /// a lift-off), not for want of a history.
+    pub fn contact_event(&self, contacts: &[ContactPoint]) -> bool {
+        self.scheme == Scheme::Bdf2
+            && self
+                .previous
+                .as_ref()
+                .is_some_and(|p| p.pressing != pressing_pairs(contacts))
+    }
+
     /// The time discretisation this stepper uses.
     pub fn scheme(&self) -> Scheme {
         self.scheme
@@ -559,11 +630,13 @@ impl Stepper {
         start
     }
 
-    /// The frame of a step from `state`; with `before` (the state one step of `dt_s`
-    /// earlier) a BDF2 step, otherwise backward Euler. BDF2 freezes the drag frames and
+    /// The frame of a step from `state`; with `before` (the state one step earlier, and
+    /// the weights of this step's length against that one's) a BDF2 step, otherwise
+    /// backward Euler. BDF2 freezes the drag frames and
     /// the added mass at the predicted end pose (at the start they would be O(dt) off and
     /// cost the second order) and damps the joints from the extrapolated strain
-    /// (4εₙ − εₙ₋₁)/3, not the strain of q̃, which differs by O(dt²).
+    /// εₙ + a (εₙ − εₙ₋₁) ((4εₙ − εₙ₋₁)/3 at equal steps), not the strain of q̃, which
+    /// differs by O(dt²).
     #[allow(clippy::too_many_arguments)]
     fn step_frame(
         &self,
@@ -571,7 +644,7 @@ impl Stepper {
         mech: &Mechanics,
         damping_time_s: f64,
         state: &BodyState,
-        before: Option<&BodyState>,
+        before: Option<(&BodyState, Bdf2Weights)>,
         loads: &Loads,
         dt_s: f64,
         dynamics: Dynamics,
@@ -579,32 +652,38 @@ impl Stepper {
         let n = state.config.position_m.len();
         let inertial = dynamics == Dynamics::Inertial;
         let (start, v, w, h_s) = match before {
-            Some(b) => {
-                let third = |now: &Vector3<f64>, then: &Vector3<f64>| now + (now - then) / 3.0;
+            Some((b, weights)) => {
+                let a = weights.extrapolation;
+                let extrapolate = |now: &Vector3<f64>, then: &Vector3<f64>| now + a * (now - then);
                 let (c, c0) = (&state.config, &b.config);
                 let start = Configuration {
                     position_m: (0..n)
-                        .map(|i| third(&c.position_m[i], &c0.position_m[i]))
+                        .map(|i| extrapolate(&c.position_m[i], &c0.position_m[i]))
                         .collect(),
                     orientation: (0..n)
                         .map(|i| {
                             let back = log(&(c.orientation[i] * c0.orientation[i].inverse()));
-                            exp(&(back / 3.0)) * c.orientation[i]
+                            exp(&(a * back)) * c.orientation[i]
                         })
                         .collect(),
                 };
                 let v = (0..n)
-                    .map(|i| third(&state.velocity_m_per_s[i], &b.velocity_m_per_s[i]))
+                    .map(|i| extrapolate(&state.velocity_m_per_s[i], &b.velocity_m_per_s[i]))
                     .collect();
                 let w = (0..n)
                     .map(|i| {
-                        third(
+                        extrapolate(
                             &state.angular_velocity_rad_per_s[i],
                             &b.angular_velocity_rad_per_s[i],
                         )
                     })
                     .collect();
-                (start, Cow::Owned(v), Cow::Owned(w), 2.0 * dt_s / 3.0)
+                (
+                    start,
+                    Cow::Owned(v),
+                    Cow::Owned(w),
+                    weights.step_fraction * dt_s,
+                )
             }
             None => (
                 state.config.clone(),
@@ -662,11 +741,12 @@ impl Stepper {
             .map(|(joint, params)| {
                 let (theta_n, gap_n) = strain(joint, params, &state.config);
                 let (theta_n, gap_n) = match before {
-                    Some(b) => {
+                    Some((b, weights)) => {
+                        let a = weights.extrapolation;
                         let (theta_0, gap_0) = strain(joint, params, &b.config);
                         (
-                            theta_n + (theta_n - theta_0) / 3.0,
-                            gap_n + (gap_n - gap_0) / 3.0,
+                            theta_n + a * (theta_n - theta_0),
+                            gap_n + a * (gap_n - gap_0),
                         )
                     }
                     None => (theta_n, gap_n),

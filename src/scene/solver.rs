@@ -48,9 +48,10 @@ pub struct Solver {
     /// Friction regularisation: a sticking point creeps at most at this speed, m/s,
     /// (0, 1]; default 1e-5 (1 % of a 1 mm/s gait).
     pub slip_speed_m_per_s: f64,
-    /// Time discretisation of the mechanics: `auto` (default, BDF2), `bdf2` (second
-    /// order; a step after a landing or a lift-off falls back to backward Euler) or
-    /// `backward_euler` (first order).
+    /// Time discretisation of the mechanics: `auto` (default: BDF2, with each step on
+    /// which the contacts pressing on a solid change cut into dt/4 of backward Euler,
+    /// then dt/4 and dt/2 of BDF2), `bdf2` (second order; a step after a landing or a
+    /// lift-off falls back to backward Euler whole) or `backward_euler` (first order).
     pub integrator: Integrator,
 }
 
@@ -58,8 +59,9 @@ pub struct Solver {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Integrator {
-    /// The most accurate scheme for the cost: BDF2 (README, "Speed against error", for
-    /// the walker's figures against backward Euler).
+    /// The most accurate scheme for the cost: BDF2 whose landing and lift-off steps
+    /// are cut into sub-steps (README, "Speed against error", for the walker's figures
+    /// against `bdf2` and backward Euler).
     #[default]
     Auto,
     /// First order, the most dissipative.

@@ -15,13 +15,13 @@ use crate::model::eigenstrain::RestShapeState;
 use crate::model::field::FieldProgram;
 use crate::model::fluid::FluidLoads;
 use crate::model::integrator::{
-    BodyState, Configuration, ContactLoads, Dynamics, Energy, Loads, Mechanics, NewtonSettings,
-    StepStats, Stepper, energy,
+    BodyState, CONTACT_EVENT_SUBSTEPS, Configuration, ContactLoads, Dynamics, Energy, Loads,
+    Mechanics, NewtonSettings, StepStats, Stepper, energy,
 };
 use crate::model::layers::LayerGrid;
 use crate::model::light::LightSource;
 use crate::model::material::Material;
-use crate::scene::{Command, Scene, Violation};
+use crate::scene::{Command, Integrator, Scene, Violation};
 use chemistry::Chemistry;
 use nalgebra::Vector3;
 use observation::{Observation, Odometry, centroid_m, observe};
@@ -107,6 +107,9 @@ pub struct Simulation {
     contacts: Vec<ContactPoint>,
     contact_law: ContactLaw,
     dt_s: f64,
+    /// Whether a step where the pressing contacts change is cut into
+    /// [`CONTACT_EVENT_SUBSTEPS`] (`solver.integrator: auto`).
+    refine_contact_events: bool,
     newton: NewtonSettings,
     submodels: SubModels,
     time_s: f64,
@@ -214,6 +217,7 @@ impl Simulation {
             fluid,
             gravity_m_per_s2,
             dt_s: scene.solver.dt_s,
+            refine_contact_events: scene.solver.integrator == Integrator::Auto,
             newton: NewtonSettings {
                 tolerance: scene.solver.newton_tolerance,
                 max_iterations: scene.solver.max_newton_iterations as usize,
@@ -239,6 +243,46 @@ impl Simulation {
                 fluid.set_lengths(&self.body, &self.mech.length_m);
             }
         }
+        let t_start = self.time_s;
+        let t_end = t_start + self.dt_s;
+        self.detect_contacts();
+        let event = self.refine_contact_events && self.stepper.contact_event(&self.contacts);
+        let stats = if event {
+            // A landing or a lift-off: the step in CONTACT_EVENT_SUBSTEPS, contacts
+            // detected anew before each.
+            let mut t = t_start;
+            let mut merged: Option<StepStats> = None;
+            for (k, fraction) in CONTACT_EVENT_SUBSTEPS.iter().enumerate() {
+                if k > 0 {
+                    self.detect_contacts();
+                }
+                let dt = fraction * self.dt_s;
+                let t_next = if k + 1 == CONTACT_EVENT_SUBSTEPS.len() {
+                    t_end
+                } else {
+                    t + dt
+                };
+                let stats = self.mechanics_step(t_next, dt);
+                self.time_s = t_next;
+                self.check_finite(&stats, chemistry_advanced)?;
+                merged = Some(merged.map_or(stats, |m| m.then(stats)));
+                t = t_next;
+            }
+            merged.expect("at least one sub-step")
+        } else {
+            self.mechanics_step(t_end, self.dt_s)
+        };
+        self.time_s = t_end;
+        self.health.record(&stats);
+        self.check_finite(&stats, chemistry_advanced)?;
+        self.odometry
+            .update(centroid_m(&self.body, &self.state.config));
+        Ok(stats)
+    }
+
+    /// Detect the contacts at the current pose (with the water the gel faces pour into
+    /// their films), if the scene has solids.
+    fn detect_contacts(&mut self) {
         if let Some(world) = &mut self.collision {
             world.detect(
                 &self.body,
@@ -254,8 +298,12 @@ impl Simulation {
                 &self.state.config,
             );
         }
-        let t_end = self.time_s + self.dt_s;
-        self.applied_field_t = self.field_at(t_end);
+    }
+
+    /// One implicit mechanics step of `dt_s` ending at `t_end_s`, under the contacts last
+    /// detected.
+    fn mechanics_step(&mut self, t_end_s: f64, dt_s: f64) -> StepStats {
+        self.applied_field_t = self.field_at(t_end_s);
         let loads = Loads {
             field_t: self.applied_field_t,
             gravity_m_per_s2: self.gravity_m_per_s2,
@@ -265,22 +313,16 @@ impl Simulation {
             }),
             fluid: self.fluid.as_ref(),
         };
-        let stats = self.stepper.step(
+        self.stepper.step(
             &self.body,
             &self.mech,
             self.material.damping_time_s,
             &mut self.state,
             &loads,
-            self.dt_s,
+            dt_s,
             Dynamics::Inertial,
             &self.newton,
-        );
-        self.time_s = t_end;
-        self.health.record(&stats);
-        self.check_finite(&stats, chemistry_advanced)?;
-        self.odometry
-            .update(centroid_m(&self.body, &self.state.config));
-        Ok(stats)
+        )
     }
 
     /// Run until sim time reaches `until_s`, calling `after_step` after every step.
@@ -458,6 +500,24 @@ impl Simulation {
         self.stepper.scheme()
     }
 
+    /// The scheme as the CLI reports it: its name, and how a landing or lift-off step is
+    /// cut when it is (`auto`).
+    pub fn scheme_description(&self) -> String {
+        if self.refine_contact_events {
+            let cut: Vec<String> = CONTACT_EVENT_SUBSTEPS
+                .iter()
+                .map(|f| format!("{f}"))
+                .collect();
+            format!(
+                "{}, steps where contacts change cut into {} of dt",
+                self.scheme(),
+                cut.join(", ")
+            )
+        } else {
+            self.scheme().to_string()
+        }
+    }
+
     /// Solver totals.
     pub fn health(&self) -> SolverHealth {
         self.health
@@ -588,7 +648,10 @@ mod tests {
             (shipped_yaml("walker_floor_lit"), 1000, 900),
             (curl, 800, 100),
         ] {
-            let mut sim = Simulation::from_scene(&Scene::from_yaml_str(&yaml).unwrap()).unwrap();
+            // One detection per step, at its start: no contact-event sub-steps.
+            let mut scene = Scene::from_yaml_str(&yaml).unwrap();
+            scene.solver.integrator = Integrator::Bdf2;
+            let mut sim = Simulation::from_scene(&scene).unwrap();
             let mut reference = sim.collision.clone().expect("detects contacts");
             let mut points = Vec::new();
             let (mut steps_touching, mut pairs, mut reference_pairs) = (0, 0, 0);
