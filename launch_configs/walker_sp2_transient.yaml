@@ -1,12 +1,12 @@
 # The transient SP2 walker of thesis §4.6 (fig. 4.4 B–D): starts flat and dark, lit from
 # below at 23.5 mW/cm² from t = 0, 60 minutes of sim time. The sheet bends; the water its
 # lit bottom face gives off as it de-swells opens the squeeze film under it, so it rises
-# off the floor at ≈ 85 s and walks (0.68 mm/s over 0–5 min, 0.42 over 5–15). Its arms,
-# with the wires across them, curl past a half turn and at ≈ 520 s (chaotic: 520–955 s)
+# off the floor at ≈ 85 s and walks (0.68 mm/s over 0–5 min and 5–15). Its arms, with
+# the wires across them, curl past a half turn and at ≈ 675 s (520–955 s since session 8)
 # it turns upside down (the thesis's sample stays upright) and walks on on its back; as
 # the gel bleaches through its legs flatten (rest curvature ≈ 450 → 6 1/m) and it stops:
-# 0.09 mm/s over 15–30 min, none over 30–60 min (`cargo run --release --example
-# thesis_table`; README: the hour is bistable in the model).
+# 0.14 mm/s over 15–30 min, 0.02 over 30–40, none over 40–60 min (`cargo run --release
+# --example thesis_table`).
 name: transient SP2 walker
 description: "SP2 cross walker in water under 23.5 mW/cm^2 from below: bends, walks, flattens"
 duration_s: 3600
