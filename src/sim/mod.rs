@@ -248,27 +248,7 @@ impl Simulation {
         self.detect_contacts();
         let event = self.refine_contact_events && self.stepper.contact_event(&self.contacts);
         let stats = if event {
-            // A landing or a lift-off: the step in CONTACT_EVENT_SUBSTEPS, contacts
-            // detected anew before each.
-            let mut t = t_start;
-            let mut merged: Option<StepStats> = None;
-            for (k, fraction) in CONTACT_EVENT_SUBSTEPS.iter().enumerate() {
-                if k > 0 {
-                    self.detect_contacts();
-                }
-                let dt = fraction * self.dt_s;
-                let t_next = if k + 1 == CONTACT_EVENT_SUBSTEPS.len() {
-                    t_end
-                } else {
-                    t + dt
-                };
-                let stats = self.mechanics_step(t_next, dt);
-                self.time_s = t_next;
-                self.check_finite(&stats, chemistry_advanced)?;
-                merged = Some(merged.map_or(stats, |m| m.then(stats)));
-                t = t_next;
-            }
-            merged.expect("at least one sub-step")
+            self.cut_contact_event_step(t_start, t_end, chemistry_advanced)
         } else {
             self.mechanics_step(t_end, self.dt_s)
         };
@@ -278,6 +258,39 @@ impl Simulation {
         self.odometry
             .update(centroid_m(&self.body, &self.state.config));
         Ok(stats)
+    }
+
+    /// A step from `t_start_s` to `t_end_s` on which the pressing contacts change (a
+    /// landing or a lift-off), taken in [`CONTACT_EVENT_SUBSTEPS`] with the contacts
+    /// detected anew before each; the stats of all of them. Stops after a sub-step whose
+    /// state is not finite (the caller's check then names the step).
+    fn cut_contact_event_step(
+        &mut self,
+        t_start_s: f64,
+        t_end_s: f64,
+        chemistry_advanced: bool,
+    ) -> StepStats {
+        let mut t = t_start_s;
+        let mut merged: Option<StepStats> = None;
+        for (k, fraction) in CONTACT_EVENT_SUBSTEPS.iter().enumerate() {
+            if k > 0 {
+                self.detect_contacts();
+            }
+            let last = k + 1 == CONTACT_EVENT_SUBSTEPS.len();
+            let t_next = if last {
+                t_end_s
+            } else {
+                t + fraction * self.dt_s
+            };
+            let stats = self.mechanics_step(t_next, fraction * self.dt_s);
+            let stats = merged.map_or(stats, |m| m.then(stats));
+            merged = Some(stats);
+            if self.first_non_finite(&stats, chemistry_advanced).is_some() {
+                break;
+            }
+            t = t_next;
+        }
+        merged.expect("at least one sub-step")
     }
 
     /// Detect the contacts at the current pose (with the water the gel faces pour into
