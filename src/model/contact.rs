@@ -416,6 +416,24 @@ mod tests {
         assert!(still.grad_a[2] < 0.0, "the poured film pushes the piece up");
     }
 
+    /// A point takes the per-point floor under a small face and a corner's share k_A·A/4
+    /// of a large one; points beyond a face's four corners share all of k_A·A.
+    #[test]
+    fn point_stiffness_is_the_larger_bound() {
+        let law = ContactLaw {
+            stiffness_n_per_m: 100.0,
+            stiffness_n_per_m3: 6.4e8,
+            slip_speed_m_per_s: 1e-3,
+            film_viscosity_pa_s: None,
+        };
+        // 0.25 mm²: k_A·A/4 = 40 N/m, below the floor.
+        assert_eq!(law.point_stiffness_n_per_m(2.5e-7, 4), 100.0);
+        // 50 mm²: 8000 N/m per corner, as on one of two edge points.
+        assert_eq!(law.point_stiffness_n_per_m(5e-5, 4), 8000.0);
+        assert_eq!(law.point_stiffness_n_per_m(5e-5, 2), 8000.0);
+        assert_eq!(law.point_stiffness_n_per_m(5e-5, 8), 4000.0);
+    }
+
     /// A separated, unloaded contact contributes nothing.
     #[test]
     fn separated_contact_is_inert() {
