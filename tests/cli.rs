@@ -232,26 +232,29 @@ impl BenchCsv {
     }
 }
 
-#[test]
-fn bench_compares_each_run_with_the_reference_and_writes_the_report() {
-    let dir = std::env::temp_dir().join(format!("gelsim-cli-bench-{}", std::process::id()));
-    // The cantilever's reference is dt/8 = 0.125 ms at 4 × 20 segments: a grid point at
-    // that very setting must reproduce it exactly, a coarse one must not.
-    let result = gelsim()
+/// `gelsim bench` on the shipped cantilever over 0.02 s with `grid` options, its report
+/// written to `dir`.
+fn bench_cantilever(dir: &std::path::Path, grid: &[&str]) -> std::process::Output {
+    gelsim()
         .args([
             "bench",
             "launch_configs/cantilever_elastica.yaml",
             "--duration",
             "0.02",
-            "--dt",
-            "0.000125",
-            "--segments",
-            "5,80",
-            "--out-dir",
         ])
-        .arg(&dir)
+        .args(grid)
+        .arg("--out-dir")
+        .arg(dir)
         .output()
-        .unwrap();
+        .unwrap()
+}
+
+#[test]
+fn bench_compares_each_run_with_the_reference_and_writes_the_report() {
+    let dir = std::env::temp_dir().join(format!("gelsim-cli-bench-{}", std::process::id()));
+    // The cantilever's reference is dt/8 = 0.125 ms at 4 × 20 segments: a grid point at
+    // that very setting must reproduce it exactly, a coarse one must not.
+    let result = bench_cantilever(&dir, &["--dt", "0.000125", "--segments", "5,80"]);
     let stdout = String::from_utf8_lossy(&result.stdout);
     assert!(
         result.status.success(),
@@ -287,23 +290,17 @@ fn bench_compares_each_run_with_the_reference_and_writes_the_report() {
 fn bench_measures_against_the_reference_it_is_given() {
     let dir = std::env::temp_dir().join(format!("gelsim-cli-bench-ref-{}", std::process::id()));
     let run = |reference: &str| {
-        gelsim()
-            .args([
-                "bench",
-                "launch_configs/cantilever_elastica.yaml",
-                "--duration",
-                "0.02",
+        bench_cantilever(
+            &dir,
+            &[
                 "--dt",
                 "0.00025",
                 "--segments",
                 "40",
                 "--reference",
                 reference,
-                "--out-dir",
-            ])
-            .arg(&dir)
-            .output()
-            .unwrap()
+            ],
+        )
     };
     let result = run("0.00025,40,40");
     assert!(
