@@ -173,16 +173,41 @@ impl ContactPoint {
         own + partner
     }
 
+    /// Point a less point b at a pose, world frame, m.
+    fn separation_m(
+        &self,
+        position_m: &[Vector3<f64>],
+        orientation: &[UnitQuaternion<f64>],
+    ) -> Vector3<f64> {
+        let (a, _) = world_point(position_m, orientation, self.piece, &self.local_m);
+        match self.partner {
+            Partner::Fixed(b) => a - b,
+            Partner::Piece { index, local_m } => {
+                a - world_point(position_m, orientation, index, &local_m).0
+            }
+        }
+    }
+
     /// Normal gap at a pose, m (negative when interpenetrating).
     pub fn gap_m(&self, position_m: &[Vector3<f64>], orientation: &[UnitQuaternion<f64>]) -> f64 {
-        let (a, _) = world_point(position_m, orientation, self.piece, &self.local_m);
-        let b = match self.partner {
-            Partner::Fixed(p) => p,
-            Partner::Piece { index, local_m } => {
-                world_point(position_m, orientation, index, &local_m).0
-            }
-        };
-        self.normal.dot(&(a - b))
+        self.normal.dot(&self.separation_m(position_m, orientation))
+    }
+
+    /// Slip u of the friction term at `config` for a step that started at `start`, m:
+    /// the tangential part of the motion of a against b since the start.
+    pub fn slip_m(
+        &self,
+        config: &super::integrator::Configuration,
+        start: &super::integrator::Configuration,
+    ) -> Vector3<f64> {
+        let moved = self.separation_m(&config.position_m, &config.orientation)
+            - self.separation_m(&start.position_m, &start.orientation);
+        moved - self.normal * self.normal.dot(&moved)
+    }
+
+    /// Coulomb bound of the friction force over the step, μ N⁰, N (0: no friction).
+    pub fn friction_bound_n(&self) -> f64 {
+        self.friction * self.lagged_normal_force_n
     }
 
     /// Energy and derivatives at the trial pose (`position_m`, `orientation`) for a step
@@ -236,7 +261,7 @@ impl ContactPoint {
             force_grad += c * opening * n;
             hess += c * n * n.transpose();
         }
-        let bound = self.friction * self.lagged_normal_force_n;
+        let bound = self.friction_bound_n();
         if bound > 0.0 {
             let tangent = Matrix3::identity() - n * n.transpose();
             let slip = tangent * ((a - a0) - (b - b0));

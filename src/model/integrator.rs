@@ -968,6 +968,22 @@ impl Stepper {
         // Whether the last trial replaced hi (Some(true)) or lo (Some(false)).
         let mut moved_hi = None;
         if d_hi > 0.0 && value.is_finite() {
+            // The kink is where a contact's slip passes its stick zone: try those first.
+            for alpha in friction_kinks(loads, &frame.start, config, trial) {
+                if alpha <= lo || alpha >= hi {
+                    continue;
+                }
+                let (value, derivative) = evaluate(self, alpha, trial);
+                let decreased = armijo(alpha, value);
+                if decreased && derivative.abs() <= 0.5 * slope.abs() {
+                    return (alpha, Some(value));
+                }
+                if derivative > 0.0 || !decreased {
+                    (hi, d_hi) = (alpha, derivative.max(f64::MIN_POSITIVE));
+                    break;
+                }
+                (lo, d_lo) = (alpha, derivative);
+            }
             for _ in 0..20 {
                 let width = hi - lo;
                 let secant = lo - d_lo * width / (d_hi - d_lo);
@@ -1224,6 +1240,36 @@ fn joint_frames(
     (parent, child)
 }
 
+/// Step lengths α in (0, 1), ascending, at which a contact's friction is kinked along
+/// the line from `config` (α = 0) to `full` (α = 1): where its slip, taken as linear in
+/// α between the two, comes closest to zero. Past that point the Huber friction turns
+/// from resisting the slip to resisting its reverse within ε = v_slip·dt, so dΦ/dα
+/// jumps there by up to 2μN|Δu| and its root, which the line search is after, is most
+/// often at one of these points.
+fn friction_kinks(
+    loads: &Loads,
+    start: &Configuration,
+    config: &Configuration,
+    full: &Configuration,
+) -> Vec<f64> {
+    let Some(contact) = &loads.contact else {
+        return Vec::new();
+    };
+    let mut kinks: Vec<f64> = contact
+        .points
+        .iter()
+        .filter(|point| point.friction_bound_n() > 0.0)
+        .filter_map(|point| {
+            let u0 = point.slip_m(config, start);
+            let change = point.slip_m(full, start) - u0;
+            let closest = -u0.dot(&change) / change.norm_squared();
+            (closest > 0.0 && closest < 1.0).then_some(closest)
+        })
+        .collect();
+    kinks.sort_by(f64::total_cmp);
+    kinks
+}
+
 /// trial = config ⊕ α·direction.
 fn apply(
     config: &Configuration,
@@ -1313,6 +1359,54 @@ mod tests {
             "{} vs {bending}",
             bent.elastic_j
         );
+    }
+
+    /// A sliding piece whose Newton step would reverse its slip has its friction kink
+    /// where the slip passes zero; one that keeps sliding the same way, or has no
+    /// friction, has none.
+    #[test]
+    fn friction_kink_is_where_the_slip_passes_zero() {
+        use crate::model::contact::{ContactLaw, ContactPoint, Partner};
+        let at = |x_um: f64| Configuration {
+            position_m: vec![Vector3::new(x_um * 1e-6, 0.0, 0.0)],
+            orientation: vec![UnitQuaternion::identity()],
+        };
+        let mut point = ContactPoint {
+            piece: 0,
+            local_m: Vector3::new(0.0, 0.0, -2.5e-4),
+            partner: Partner::Fixed(Vector3::new(0.0, 0.0, -2.5e-4)),
+            normal: Vector3::z(),
+            friction: 5.0,
+            stiffness_n_per_m: 100.0,
+            lagged_normal_force_n: 1e-7,
+            squeeze_n_s_per_m: 0.0,
+            film_inflow_m_per_s: 0.0,
+        };
+        let kinks = |point: &ContactPoint, config: f64, full: f64| {
+            let points = [*point];
+            let loads = Loads {
+                field_t: Vector3::zeros(),
+                gravity_m_per_s2: Vector3::zeros(),
+                fluid: None,
+                contact: Some(ContactLoads {
+                    points: &points,
+                    law: ContactLaw {
+                        stiffness_n_per_m: 100.0,
+                        stiffness_n_per_m3: 6.4e8,
+                        slip_speed_m_per_s: 1e-5,
+                        film_viscosity_pa_s: None,
+                    },
+                }),
+            };
+            friction_kinks(&loads, &at(0.0), &at(config), &at(full))
+        };
+        // Slip +3 µm now, −1 µm after the full step: zero at α = 3/4.
+        let found = kinks(&point, 3.0, -1.0);
+        assert_eq!(found.len(), 1);
+        assert!((found[0] - 0.75).abs() < 1e-12, "{found:?}");
+        assert!(kinks(&point, 3.0, 1.0).is_empty());
+        point.lagged_normal_force_n = 0.0;
+        assert!(kinks(&point, 3.0, -1.0).is_empty());
     }
 
     #[test]
