@@ -2,9 +2,10 @@
 # below at 23.5 mW/cm² from t = 0, 60 minutes of sim time. The sheet bends; the water its
 # lit bottom face gives off as it de-swells opens the squeeze film under it, so it rises
 # off the floor at ≈ 85 s and walks (0.67 mm/s over 0–5 min, 1.04 over 5–15). Its legs
-# bleach through (rest curvature ≈ 450 → 107 1/m) but its arms, with the wires across
-# them, stay curled and it walks on upright to the end of the hour (1.0–1.24 mm/s over
-# 15–60 min; `cargo run --release --example thesis_table`). The thesis's sample loses
+# bleach (rest curvature ≈ 450 → 107 1/m) but its arms, with the wires across them, stay
+# bent (≈ 890 1/m at 60 min) and it walks on without turning over, tilted, to the end of
+# the hour (1.0–1.24 mm/s over 15–60 min; `cargo run --release --example thesis_table`).
+# The thesis's sample loses
 # its walking ability: a known gap of the model (README, thesis section). Until
 # session 10 this run turned upside down and stopped by ≈ 40 min; which of the two a run
 # does moves with where Newton stops within its tolerance.
