@@ -153,6 +153,10 @@ pub fn with_setting(scene: &Scene, setting: &Setting) -> Scene {
 pub struct Measures {
     /// Half the peak-to-peak leg span over the window, m.
     pub leg_span_amplitude_m: f64,
+    /// Amplitude of the leg span's oscillation at the field frequency over the whole
+    /// cycles of the window, m ([`fundamental_amplitude`]); `None` without a periodic
+    /// field or a whole cycle to measure it over.
+    pub leg_span_fundamental_m: Option<f64>,
     /// Mean centroid velocity over the window, m/s.
     pub mean_velocity_m_per_s: [f64; 3],
     /// Centroid at the end, m.
@@ -201,6 +205,7 @@ pub fn measure(
     let every = (sample_s / setting.dt_s).round().max(1.0) as u64;
     let window_start_s = 0.5 * duration_s;
     let mut span = (f64::INFINITY, f64::NEG_INFINITY);
+    let mut spans_m = Vec::new();
     let mut window_start_centroid = None;
     let mut steps = 0u64;
     let cpu0 = thread_cpu_s();
@@ -213,6 +218,7 @@ pub fn measure(
         let o = sim.observe();
         window_start_centroid.get_or_insert(o.centroid_m);
         span = (span.0.min(o.leg_span_m), span.1.max(o.leg_span_m));
+        spans_m.push(o.leg_span_m);
     })?;
     let wall_s = wall0.elapsed().as_secs_f64();
     let cpu_s = cpu0.zip(thread_cpu_s()).map(|(a, b)| b - a);
@@ -229,6 +235,10 @@ pub fn measure(
         newton_per_step: health.newton_iterations as f64 / health.steps.max(1) as f64,
         measures: Measures {
             leg_span_amplitude_m: 0.5 * (span.1 - span.0).max(0.0),
+            leg_span_fundamental_m: scene
+                .field
+                .drive_frequency_hz()
+                .and_then(|f| fundamental_amplitude(&spans_m, every as f64 * setting.dt_s, f)),
             mean_velocity_m_per_s: std::array::from_fn(|k| {
                 (end.centroid_m[k] - start[k]) / window_s
             }),
@@ -239,6 +249,31 @@ pub fn measure(
     })
 }
 
+/// Amplitude of the component at `frequency_hz` of `samples` taken every `interval_s`,
+/// over the largest whole number of its periods they span: |2/N Σ xₖ e^{−iωtₖ}| with the
+/// mean removed. A sinusoid's own amplitude, whatever else rides on it at other
+/// frequencies (a leg span's landing spikes); `None` when the samples span no whole
+/// period.
+pub fn fundamental_amplitude(samples: &[f64], interval_s: f64, frequency_hz: f64) -> Option<f64> {
+    let per_period = 1.0 / (frequency_hz * interval_s);
+    let periods = (samples.len() as f64 / per_period).floor();
+    let n = (periods * per_period).round() as usize;
+    if periods < 1.0 || n < 2 {
+        return None;
+    }
+    let window = &samples[..n];
+    let mean = window.iter().sum::<f64>() / n as f64;
+    let omega = 2.0 * std::f64::consts::PI * frequency_hz * interval_s;
+    let (re, im) = window
+        .iter()
+        .enumerate()
+        .fold((0.0, 0.0), |(re, im), (k, x)| {
+            let phase = omega * k as f64;
+            (re + (x - mean) * phase.cos(), im - (x - mean) * phase.sin())
+        });
+    Some(2.0 / n as f64 * re.hypot(im))
+}
+
 /// Errors of one run against the reference. Relative errors are `None` where the
 /// reference value is below what the comparison can resolve (a settled cantilever has no
 /// leg-span amplitude and no speed).
@@ -246,6 +281,8 @@ pub fn measure(
 pub struct Errors {
     /// |A − A_ref| / A_ref of the leg-span amplitude.
     pub leg_span_amplitude: Option<f64>,
+    /// The same of the leg span's amplitude at the field frequency.
+    pub leg_span_fundamental: Option<f64>,
     /// |v − v_ref| / |v_ref| of the mean centroid velocity (speed and direction).
     pub mean_velocity: Option<f64>,
     /// Distance of the final centroid from the reference's, m.
@@ -278,6 +315,10 @@ impl Errors {
         let turn = run.final_heading_rad - reference.final_heading_rad;
         Errors {
             leg_span_amplitude: relative(run.leg_span_amplitude_m - amp, amp, SMALLEST_AMPLITUDE_M),
+            leg_span_fundamental: run
+                .leg_span_fundamental_m
+                .zip(reference.leg_span_fundamental_m)
+                .and_then(|(a, exact)| relative(a - exact, exact, SMALLEST_AMPLITUDE_M)),
             mean_velocity: relative(
                 distance(&run.mean_velocity_m_per_s, v_ref),
                 distance(v_ref, &[0.0; 3]),
@@ -380,6 +421,7 @@ mod tests {
     fn measures(amplitude_m: f64, velocity: [f64; 3], tip: [f64; 3]) -> Measures {
         Measures {
             leg_span_amplitude_m: amplitude_m,
+            leg_span_fundamental_m: Some(0.5 * amplitude_m),
             mean_velocity_m_per_s: velocity,
             final_centroid_m: [0.0; 3],
             final_heading_rad: 3.1,
@@ -394,11 +436,33 @@ mod tests {
         run.final_heading_rad = -3.1;
         let e = Errors::of(&run, &reference);
         assert!((e.leg_span_amplitude.unwrap() - 0.1).abs() < 1e-12);
+        assert!((e.leg_span_fundamental.unwrap() - 0.1).abs() < 1e-12);
         assert!((e.mean_velocity.unwrap() - 0.1).abs() < 1e-12);
         assert!((e.final_tip_m - 3e-5).abs() < 1e-15);
         // Headings are compared on the circle: 3.1 and −3.1 rad are 0.083 rad apart.
         assert!((e.final_heading_rad - (2.0 * std::f64::consts::PI - 6.2)).abs() < 1e-12);
         assert!((e.headline(0.015) - 0.1).abs() < 1e-12);
+    }
+
+    /// A 2 µm swing at 0.7 Hz under spikes of 4 µm, one per half period, on a 7.4 mm
+    /// span, sampled every 10 ms over 20.3 periods: the swing's amplitude, while half
+    /// the peak-to-peak reads the spikes.
+    #[test]
+    fn the_fundamental_amplitude_is_the_swing_not_the_spikes() {
+        let (f, dt) = (0.7, 0.01);
+        let samples: Vec<f64> = (0..2900)
+            .map(|k| {
+                let t = k as f64 * dt;
+                let spike = if k % 71 == 0 { 4e-6 } else { 0.0 };
+                7.4e-3 + 2e-6 * (2.0 * std::f64::consts::PI * f * t + 0.3).sin() + spike
+            })
+            .collect();
+        let a = fundamental_amplitude(&samples, dt, f).unwrap();
+        // The spikes' own share at 0.7 Hz (4 µm × 2/N per spike, 41 spikes nearly in
+        // antiphase with each other: ≈ 0.1 % of the swing) and the window's shortfall of
+        // 0.14 of a sample from 20 whole periods: well below 2 %.
+        assert!((a - 2e-6).abs() < 0.02 * 2e-6, "{a}");
+        assert!(fundamental_amplitude(&samples[..100], dt, f).is_none());
     }
 
     #[test]

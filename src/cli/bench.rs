@@ -135,7 +135,8 @@ fn table(report: &Report) -> String {
     let _ = writeln!(
         out,
         "Reference \"{}\": dt {} ms, {} segments, {} layers ({} pieces), {:.3} s: leg-span \
-         amplitude {:.4} mm, mean velocity ({:.4}, {:.4}, {:.4}) mm/s, real-time factor {:.1}.\n",
+         amplitude {:.4} mm (at the field frequency {}), mean velocity ({:.4}, {:.4}, {:.4}) \
+         mm/s, real-time factor {:.1}.\n",
         report.scene,
         r.setting.dt_s * 1e3,
         r.setting.segments,
@@ -143,6 +144,8 @@ fn table(report: &Report) -> String {
         r.pieces,
         r.sim_time_s,
         m.leg_span_amplitude_m * 1e3,
+        m.leg_span_fundamental_m
+            .map_or("n/a".into(), |a| format!("{:.4} mm", a * 1e3)),
         v[0] * 1e3,
         v[1] * 1e3,
         v[2] * 1e3,
@@ -170,15 +173,15 @@ fn table(report: &Report) -> String {
         );
     }
     out.push_str(
-        "| dt (ms) | segments | layers | pieces | Newton/step | wall (s) | CPU (s) | real-time factor | leg-span amplitude err | mean velocity err | centroid err (mm) | heading err (deg) | tip err (mm) |\n",
+        "| dt (ms) | segments | layers | pieces | Newton/step | wall (s) | CPU (s) | real-time factor | leg-span amplitude err | mean velocity err | centroid err (mm) | heading err (deg) | tip err (mm) | leg-span amplitude at the field frequency err |\n",
     );
-    out.push_str("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+    out.push_str("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     for row in &report.runs {
         match row {
             Ok((run, e)) => {
                 let _ = writeln!(
                     out,
-                    "| {} | {} | {} | {} | {:.2} | {:.2} | {} | {:.1} | {} | {} | {:.4} | {:.3} | {:.4} |",
+                    "| {} | {} | {} | {} | {:.2} | {:.2} | {} | {:.1} | {} | {} | {:.4} | {:.3} | {:.4} | {} |",
                     run.setting.dt_s * 1e3,
                     run.setting.segments,
                     run.setting.layers,
@@ -191,13 +194,14 @@ fn table(report: &Report) -> String {
                     percent(e.mean_velocity),
                     e.final_centroid_m * 1e3,
                     e.final_heading_rad.to_degrees(),
-                    e.final_tip_m * 1e3
+                    e.final_tip_m * 1e3,
+                    percent(e.leg_span_fundamental)
                 );
             }
             Err((s, why)) => {
                 let _ = writeln!(
                     out,
-                    "| {} | {} | {} | failed: {why} |||||||||",
+                    "| {} | {} | {} | failed: {why} ||||||||||",
                     s.dt_s * 1e3,
                     s.segments,
                     s.layers
@@ -213,14 +217,15 @@ fn csv(report: &Report) -> String {
     let mut out = String::from(
         "role,dt_s,segments,layers,pieces,newton_per_step,wall_s,cpu_s,real_time_factor,\
          leg_span_amplitude_m,mean_speed_m_per_s,leg_span_amplitude_rel_err,\
-         mean_velocity_rel_err,centroid_err_m,heading_err_rad,tip_err_m,failure\n",
+         mean_velocity_rel_err,centroid_err_m,heading_err_rad,tip_err_m,\
+         leg_span_fundamental_m,leg_span_fundamental_rel_err,failure\n",
     );
     let opt = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:e}"));
     let mut row = |role: &str, run: &Run, e: Option<&bench::Errors>| {
         let v = run.measures.mean_velocity_m_per_s;
         let _ = writeln!(
             out,
-            "{role},{},{},{},{},{},{},{},{},{:e},{:e},{},{},{},{},{},",
+            "{role},{},{},{},{},{},{},{},{},{:e},{:e},{},{},{},{},{},{},{},",
             run.setting.dt_s,
             run.setting.segments,
             run.setting.layers,
@@ -236,6 +241,8 @@ fn csv(report: &Report) -> String {
             opt(e.map(|e| e.final_centroid_m)),
             opt(e.map(|e| e.final_heading_rad)),
             opt(e.map(|e| e.final_tip_m)),
+            opt(run.measures.leg_span_fundamental_m),
+            opt(e.and_then(|e| e.leg_span_fundamental)),
         );
     };
     row("reference", &report.reference, None);
@@ -256,7 +263,7 @@ fn csv(report: &Report) -> String {
     for (role, s, why) in failures {
         let _ = writeln!(
             out,
-            "{role},{},{},{},,,,,,,,,,,,,\"{}\"",
+            "{role},{},{},{},,,,,,,,,,,,,,,\"{}\"",
             s.dt_s,
             s.segments,
             s.layers,

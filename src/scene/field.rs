@@ -297,6 +297,16 @@ fn gram_schmidt(u: &[f64; 3], v: &[f64; 3]) -> Option<[f64; 3]> {
 }
 
 impl FieldSpec {
+    /// Frequency of a periodic field (rotating or oscillating), Hz; `None` for the others.
+    pub fn drive_frequency_hz(&self) -> Option<f64> {
+        match self {
+            FieldSpec::Rotating(r) => Some(r.frequency_hz),
+            FieldSpec::Oscillating(o) => Some(o.frequency_hz),
+            _ => None,
+        }
+        .filter(|f| *f > 0.0)
+    }
+
     /// Check and normalise (unit axes, orthonormal bases).
     pub(crate) fn check(&mut self, c: &mut Checker) {
         match self {
