@@ -495,19 +495,28 @@ impl Stepper {
             // last (Newton is then in its quadratic range, where the full step is the
             // descent a line search would accept), take the full Newton step without
             // measuring Φ there.
-            let alpha = if -slope <= 1e-13 * (merit.abs() + f64::MIN_POSITIVE) || last {
+            let (alpha, stalled) = if -slope <= 1e-13 * (merit.abs() + f64::MIN_POSITIVE) || last {
                 apply(&config, &direction, 1.0, &mut trial);
-                1.0
+                (1.0, false)
             } else {
-                let (alpha, at_alpha) = self.line_search(
+                match self.line_search(
                     body, mech, &frame, loads, dynamics, &config, &direction, merit, slope,
                     &mut trial,
-                );
-                assembled = at_alpha;
-                alpha
+                ) {
+                    LineStep::Accepted { alpha, merit } => {
+                        assembled = merit;
+                        (alpha, false)
+                    }
+                    LineStep::Stalled { alpha } => (alpha, true),
+                }
             };
             std::mem::swap(&mut config, &mut trial);
             stats.update_norm = alpha * full_norm;
+            if stalled {
+                // No decrease of Φ down to α = 1e-10: the update is small only because α
+                // is, so the step ends here without having converged.
+                break;
+            }
             if stats.update_norm <= settings.tolerance || (last && alpha == 1.0) {
                 stats.converged = true;
                 break;
@@ -933,8 +942,10 @@ impl Stepper {
     /// until |dΦ/dα| ≤ ½|slope| with Armijo's decrease (strong Wolfe), which puts the
     /// iterate near that zone instead of far short of it or past it, where halving left
     /// Newton zigzagging across the kink for tens of iterations. Halving stands in where
-    /// no bracket forms. Trials are assembled with derivatives; returns Φ at the
-    /// accepted α when `self.grad`/`self.tree` hold its derivatives.
+    /// no bracket forms. Before the regula falsi, the search tries the kinks themselves
+    /// ([`friction_kinks`]), where the root most often is. Trials are assembled with
+    /// derivatives; an accepted step carries Φ at α when `self.grad`/`self.tree` hold its
+    /// derivatives.
     #[allow(clippy::too_many_arguments)]
     fn line_search(
         &mut self,
@@ -948,7 +959,7 @@ impl Stepper {
         merit: f64,
         slope: f64,
         trial: &mut Configuration,
-    ) -> (f64, Option<f64>) {
+    ) -> LineStep {
         let evaluate = |this: &mut Self, alpha: f64, trial: &mut Configuration| {
             apply(config, direction, alpha, trial);
             let value = this.assemble(body, mech, frame, trial, loads, dynamics, true);
@@ -957,8 +968,12 @@ impl Stepper {
         };
         let armijo = |alpha: f64, value: f64| value <= merit + 1e-4 * alpha * slope;
         let (value, derivative) = evaluate(self, 1.0, trial);
+        let accepted = |alpha: f64, merit: f64| LineStep::Accepted {
+            alpha,
+            merit: Some(merit),
+        };
         if armijo(1.0, value) {
-            return (1.0, Some(value));
+            return accepted(1.0, value);
         }
         // Bracket [lo, hi] of the root of dΦ/dα: negative at lo, positive at hi.
         let (mut lo, mut d_lo) = (0.0, slope);
@@ -974,7 +989,7 @@ impl Stepper {
                 let (value, derivative) = evaluate(self, alpha, trial);
                 let decreased = armijo(alpha, value);
                 if decreased && derivative.abs() <= 0.5 * slope.abs() {
-                    return (alpha, Some(value));
+                    return accepted(alpha, value);
                 }
                 if derivative > 0.0 || !decreased {
                     (hi, d_hi) = (alpha, derivative.max(f64::MIN_POSITIVE));
@@ -989,7 +1004,7 @@ impl Stepper {
                 let (value, derivative) = evaluate(self, alpha, trial);
                 let decreased = armijo(alpha, value);
                 if decreased && derivative.abs() <= 0.5 * slope.abs() {
-                    return (alpha, Some(value));
+                    return accepted(alpha, value);
                 }
                 // Illinois: the end kept twice running has its derivative halved, so the
                 // secant does not stall against it (dΦ/dα is kinked inside the bracket).
@@ -1008,15 +1023,18 @@ impl Stepper {
             }
             if lo > 0.0 {
                 let (value, _) = evaluate(self, lo, trial);
-                return (lo, Some(value));
+                return accepted(lo, value);
             }
         }
         let mut alpha = 0.5;
         loop {
             apply(config, direction, alpha, trial);
             let value = self.assemble(body, mech, frame, trial, loads, dynamics, false);
-            if armijo(alpha, value) || alpha < 1e-10 {
-                return (alpha, None);
+            if armijo(alpha, value) {
+                return LineStep::Accepted { alpha, merit: None };
+            }
+            if alpha < 1e-10 {
+                return LineStep::Stalled { alpha };
             }
             alpha *= 0.5;
         }
@@ -1117,6 +1135,15 @@ impl Stepper {
         }
         None
     }
+}
+
+/// Outcome of a line search.
+enum LineStep {
+    /// Φ decreased enough at α; `merit` is Φ there when the assembly holds its
+    /// derivatives.
+    Accepted { alpha: f64, merit: Option<f64> },
+    /// No α down to 1e-10 decreased Φ (the direction is not one of descent to rounding).
+    Stalled { alpha: f64 },
 }
 
 /// A term of Φ in ψ = log(R R_refᵀ): (value, gradient in ψ, Hessian in ψ).
