@@ -1386,6 +1386,49 @@ mod tests {
         );
     }
 
+    /// Along a direction on which Φ rises (here the gradient itself, passed with the
+    /// slope of its opposite), no step length decreases Φ: the search reports a stall
+    /// (which ends the Newton step unconverged) instead of accepting a tiny α.
+    #[test]
+    fn a_line_search_without_descent_stalls() {
+        use crate::model::body::Sheet;
+        use crate::model::material::Material;
+        let sheet = Sheet {
+            thickness_m: 5e-4,
+            wire_angle_rad: 0.0,
+        };
+        let body = Body::strip(&Material::sp1(), sheet, 0.01, 0.005, 2, false);
+        let rest = vec![RestShapeState::flat(); 2];
+        let mech = Mechanics::new(&body, &rest);
+        let p = body.rest_placement(&rest);
+        let state = BodyState::at_rest(Configuration {
+            position_m: p.position_m,
+            orientation: p.orientation,
+        });
+        let loads = Loads {
+            field_t: Vector3::new(0.0, 0.01, 0.0),
+            gravity_m_per_s2: Vector3::new(0.0, 0.0, -9.8),
+            fluid: None,
+            contact: None,
+        };
+        let mut stepper = Stepper::new(&body, Scheme::BackwardEuler);
+        let (dt, dynamics) = (1e-3, Dynamics::Inertial);
+        let frame = stepper.step_frame(&body, &mech, 0.0, &state, None, &loads, dt, dynamics);
+        let config = frame.predicted.clone();
+        let merit = stepper.assemble(&body, &mech, &frame, &config, &loads, dynamics, true);
+        let uphill = stepper.grad.clone();
+        let slope = -uphill.iter().map(|g| g.norm_squared()).sum::<f64>();
+        assert!(slope < 0.0, "gravity and field load the pieces");
+        let mut trial = config.clone();
+        let outcome = stepper.line_search(
+            &body, &mech, &frame, &loads, dynamics, &config, &uphill, merit, slope, &mut trial,
+        );
+        assert!(
+            matches!(outcome, LineStep::Stalled { alpha } if alpha < 1e-10),
+            "a rising Φ must not be accepted"
+        );
+    }
+
     /// A sliding piece whose Newton step would reverse its slip has its friction kink
     /// where the slip passes zero; one that keeps sliding the same way, or has no
     /// friction, has none.
