@@ -341,6 +341,48 @@ fn bright_light_curls_a_strip_into_a_closed_shape() {
     assert!(drift < 1e-9, "centroid drifted {drift} m");
 }
 
+/// A strip that curls shut at steps too long for Newton: the SP2 gel of the chapter-4
+/// transient walker on the shipped `strip_lit` sheet (no wires, 10 pieces, in air without
+/// gravity) under its walker's 23.5 mW/cm², at 25 ms steps. Its ends meet after ≈ 2
+/// minutes; taken whole, 6 of its 12000 steps do not converge and it then drifts off
+/// (0.28 mm by 300 s; at 50 ms it flew off at ≈ 1 m/s). Passes on **finite** and on
+/// momentum, every step converged: the steps Newton cannot converge whole are taken again
+/// in parts ([`gelsim::sim::RETAKE_PARTS`]), and this case needs that.
+#[test]
+fn a_strip_curling_shut_at_long_steps_takes_its_hard_steps_in_parts() {
+    let scene = shipped_scene(
+        "strip_lit",
+        &[
+            ("preset: sp1", "preset: sp2"),
+            ("intensity_mw_per_cm2: 96", "intensity_mw_per_cm2: 23.5"),
+            ("dt_s: 0.01", "dt_s: 0.025"),
+            ("segments: 30", "segments: 10"),
+        ],
+    );
+    let mut closest = f64::INFINITY;
+    let sim = run_converged(&scene, 300.0, |sim| {
+        closest = closest.min(sim.observe().leg_span_m);
+    });
+    let drift = Vector3::from(sim.observe().displacement_m).norm();
+    let retaken = sim.health().retaken_steps;
+    eprintln!(
+        "SP2 strip at 25 ms: ends {:.3} mm apart at closest, {retaken} steps retaken in parts, \
+         centroid drift {drift:.2e} m",
+        1e3 * closest
+    );
+    // Closed: the ends come within one sheet thickness (0.5 mm) of each other.
+    assert!(closest < 0.5e-3, "ends {closest} m apart");
+    assert!(
+        retaken > 0,
+        "no step needed parts: the case no longer tests them"
+    );
+    // Momentum: Newton meets 1e-9 of each piece's update (3 mm pieces), which leaves each
+    // step a velocity error up to ≈ 3e-12 m / 25 ms = 1.2e-10 m/s, kept for the rest of the
+    // run (no drag in air). 12000 of them at random signs add up to ≈ √12000 × 1.2e-10
+    // m/s × 150 s ≈ 2e-6 m. Taken whole, the unconverged steps drift it 0.28 mm.
+    assert!(drift < 2e-6, "centroid drifted {drift} m");
+}
+
 /// Light pulse trains and long dark relaxation: the fast PA gel (τ_sw = 15 s, k_D = 0.5/s)
 /// strip lit from above in three 5 s pulses, then 120 s (8 τ_sw) of dark. Mechanics at 50
 /// ms and 10 pieces (coarse: the free strip only follows its rest shape). Passes on

@@ -253,12 +253,13 @@ fn print_summary(s: &Summary) {
         println!("rest shape      frozen at {t:.1} s (swelling settled under constant light)");
     }
     println!(
-        "solver          {} steps, {:.2} Newton iterations/step (max {}), {} unconverged, {} regularised",
+        "solver          {} steps, {:.2} Newton iterations/step (max {}), {} unconverged, {} regularised, {} retaken in parts",
         s.solver.steps,
         s.solver.newton_iterations as f64 / s.solver.steps.max(1) as f64,
         s.solver.max_newton_iterations,
         s.solver.unconverged_steps,
-        s.solver.regularised_steps
+        s.solver.regularised_steps,
+        s.solver.retaken_steps
     );
     if let Some(r) = &s.recording {
         println!(

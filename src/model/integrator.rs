@@ -355,6 +355,15 @@ pub struct Stepper {
     previous: Option<PreviousStep>,
 }
 
+/// What a [`Stepper`] carries from one step to the next: enough to take a step again
+/// from where it started ([`Stepper::history`], [`Stepper::restore_history`]).
+#[derive(Debug, Clone)]
+pub struct StepperHistory {
+    previous_velocity: Option<Velocities>,
+    plain_steps: u8,
+    previous: Option<PreviousStep>,
+}
+
 /// State at the start of the last step, and how it was taken.
 #[derive(Debug, Clone)]
 struct PreviousStep {
@@ -557,6 +566,23 @@ impl Stepper {
                 .previous
                 .as_ref()
                 .is_some_and(|p| p.pressing != pressing_pairs(contacts))
+    }
+
+    /// Its history as it stands before a step.
+    pub fn history(&self) -> StepperHistory {
+        StepperHistory {
+            previous_velocity: self.previous_velocity.clone(),
+            plain_steps: self.plain_steps,
+            previous: self.previous.clone(),
+        }
+    }
+
+    /// Put back a history taken by [`Stepper::history`], so the step after it is taken
+    /// again from the same start.
+    pub fn restore_history(&mut self, history: StepperHistory) {
+        self.previous_velocity = history.previous_velocity;
+        self.plain_steps = history.plain_steps;
+        self.previous = history.previous;
     }
 
     /// The time discretisation this stepper uses.

@@ -30,7 +30,7 @@ impl CommandTally {
 
     /// Status of robot `ns`: WARN while commands were rejected since the last report, OK
     /// otherwise; values: sim time, real-time factor over `wall_s`, command totals, the
-    /// last rejection, Newton iterations per step, unconverged steps.
+    /// last rejection, Newton iterations per step, unconverged steps, steps retaken in parts.
     pub fn status(&mut self, ns: &str, sim: &Simulation, wall_s: f64) -> DiagnosticStatus {
         let h = sim.health();
         let value = |key: &str, v: String| KeyValue {
@@ -66,6 +66,7 @@ impl CommandTally {
                     format!("{:.3}", h.newton_iterations as f64 / h.steps.max(1) as f64),
                 ),
                 value("unconverged_steps", h.unconverged_steps.to_string()),
+                value("retaken_steps", h.retaken_steps.to_string()),
             ],
         }
     }

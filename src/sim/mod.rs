@@ -16,7 +16,7 @@ use crate::model::field::FieldProgram;
 use crate::model::fluid::FluidLoads;
 use crate::model::integrator::{
     BodyState, CONTACT_EVENT_SUBSTEPS, Configuration, ContactLoads, Dynamics, Energy, Loads,
-    Mechanics, NewtonSettings, StepStats, Stepper, energy,
+    Mechanics, NewtonSettings, StepStats, Stepper, StepperHistory, energy,
 };
 use crate::model::layers::LayerGrid;
 use crate::model::light::LightSource;
@@ -73,7 +73,15 @@ pub struct SolverHealth {
     pub unconverged_steps: u64,
     /// Steps whose Hessian needed a Levenberg–Marquardt shift.
     pub regularised_steps: u64,
+    /// Steps that Newton did not converge whole and that were taken again in parts
+    /// ([`RETAKE_PARTS`]).
+    pub retaken_steps: u64,
 }
+
+/// Into how many equal parts a step that Newton did not converge is cut, tried in turn:
+/// down to dt/8 (a step too long for a stiff contact or a fast curl converges at a
+/// fraction of it, where Newton's start is closer).
+pub const RETAKE_PARTS: [usize; 3] = [2, 4, 8];
 
 impl SolverHealth {
     fn record(&mut self, stats: &StepStats) {
@@ -245,13 +253,20 @@ impl Simulation {
         }
         let t_start = self.time_s;
         let t_end = t_start + self.dt_s;
+        let start = (self.state.clone(), self.stepper.history());
         self.detect_contacts();
         let event = self.refine_contact_events && self.stepper.contact_event(&self.contacts);
-        let stats = if event {
+        let mut stats = if event {
             self.cut_contact_event_step(t_start, t_end, chemistry_advanced)
         } else {
             self.mechanics_step(t_end, self.dt_s)
         };
+        // A step Newton could not converge is taken again in equal parts; one that went
+        // non-finite is not, so the divergence check below names it.
+        if !stats.converged && self.first_non_finite(&stats, chemistry_advanced).is_none() {
+            stats = self.retake_in_parts(start, t_start, t_end, chemistry_advanced);
+            self.health.retaken_steps += 1;
+        }
         self.time_s = t_end;
         self.health.record(&stats);
         self.check_finite(&stats, chemistry_advanced)?;
@@ -291,6 +306,48 @@ impl Simulation {
             t = t_next;
         }
         merged.expect("at least one sub-step")
+    }
+
+    /// Take the step from `start` (state and stepper history) to `t_end_s` again, cut into
+    /// each of [`RETAKE_PARTS`] equal parts in turn until every part converges, with the
+    /// contacts detected anew before each part; the finest cut is taken whole whatever
+    /// its parts do. The stats of the cut kept.
+    fn retake_in_parts(
+        &mut self,
+        start: (BodyState, StepperHistory),
+        t_start_s: f64,
+        t_end_s: f64,
+        chemistry_advanced: bool,
+    ) -> StepStats {
+        let dt_s = t_end_s - t_start_s;
+        let mut merged: Option<StepStats> = None;
+        for (attempt, parts) in RETAKE_PARTS.iter().enumerate() {
+            let finest = attempt + 1 == RETAKE_PARTS.len();
+            self.state.clone_from(&start.0);
+            self.stepper.restore_history(start.1.clone());
+            merged = None;
+            for k in 1..=*parts {
+                self.detect_contacts();
+                let t_next = if k == *parts {
+                    t_end_s
+                } else {
+                    t_start_s + k as f64 * dt_s / *parts as f64
+                };
+                let stats = self.mechanics_step(t_next, dt_s / *parts as f64);
+                let stats = merged.map_or(stats, |m| m.then(stats));
+                merged = Some(stats);
+                if self.first_non_finite(&stats, chemistry_advanced).is_some() {
+                    return stats;
+                }
+                if !stats.converged && !finest {
+                    break;
+                }
+            }
+            if merged.is_some_and(|m| m.converged) {
+                break;
+            }
+        }
+        merged.expect("at least one part")
     }
 
     /// Detect the contacts at the current pose (with the water the gel faces pour into
