@@ -1342,8 +1342,8 @@ use std::ops::{AddAssign, SubAssign};
 mod tests {
     use super::*;
 
-    #[test]
-    fn energy_of_a_moving_bent_strip() {
+    /// A 10 × 5 × 0.5 mm sp1 strip of two pieces, flat and at rest.
+    fn flat_two_piece_strip() -> (Body, Mechanics, BodyState) {
         use crate::model::body::Sheet;
         use crate::model::material::Material;
         let sheet = Sheet {
@@ -1354,10 +1354,16 @@ mod tests {
         let rest = vec![RestShapeState::flat(); 2];
         let mech = Mechanics::new(&body, &rest);
         let p = body.rest_placement(&rest);
-        let mut state = BodyState::at_rest(Configuration {
+        let state = BodyState::at_rest(Configuration {
             position_m: p.position_m,
             orientation: p.orientation,
         });
+        (body, mech, state)
+    }
+
+    #[test]
+    fn energy_of_a_moving_bent_strip() {
+        let (body, mech, mut state) = flat_two_piece_strip();
         let (v, w) = (Vector3::new(0.1, 0.0, -0.2), Vector3::new(0.0, 3.0, 0.0));
         state.velocity_m_per_s = vec![v; 2];
         state.angular_velocity_rad_per_s = vec![w; 2];
@@ -1417,20 +1423,7 @@ mod tests {
     /// (which ends the Newton step unconverged) instead of accepting a tiny α.
     #[test]
     fn a_line_search_without_descent_stalls() {
-        use crate::model::body::Sheet;
-        use crate::model::material::Material;
-        let sheet = Sheet {
-            thickness_m: 5e-4,
-            wire_angle_rad: 0.0,
-        };
-        let body = Body::strip(&Material::sp1(), sheet, 0.01, 0.005, 2, false);
-        let rest = vec![RestShapeState::flat(); 2];
-        let mech = Mechanics::new(&body, &rest);
-        let p = body.rest_placement(&rest);
-        let state = BodyState::at_rest(Configuration {
-            position_m: p.position_m,
-            orientation: p.orientation,
-        });
+        let (body, mech, state) = flat_two_piece_strip();
         let loads = Loads {
             field_t: Vector3::new(0.0, 0.01, 0.0),
             gravity_m_per_s2: Vector3::new(0.0, 0.0, -9.8),

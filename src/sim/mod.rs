@@ -256,8 +256,17 @@ impl Simulation {
         let start = (self.state.clone(), self.stepper.history());
         self.detect_contacts();
         let event = self.refine_contact_events && self.stepper.contact_event(&self.contacts);
+        // A landing or a lift-off is taken in [`CONTACT_EVENT_SUBSTEPS`], under the
+        // contacts just detected first.
         let mut stats = if event {
-            self.cut_contact_event_step(t_start, t_end, chemistry_advanced)
+            self.step_in_parts(
+                t_start,
+                t_end,
+                &CONTACT_EVENT_SUBSTEPS,
+                false,
+                false,
+                chemistry_advanced,
+            )
         } else {
             self.mechanics_step(t_end, self.dt_s)
         };
@@ -275,23 +284,27 @@ impl Simulation {
         Ok(stats)
     }
 
-    /// A step from `t_start_s` to `t_end_s` on which the pressing contacts change (a
-    /// landing or a lift-off), taken in [`CONTACT_EVENT_SUBSTEPS`] with the contacts
-    /// detected anew before each; the stats of all of them. Stops after a sub-step whose
-    /// state is not finite (the caller's check then names the step).
-    fn cut_contact_event_step(
+    /// The step from `t_start_s` to `t_end_s` in parts of `fractions` of dt, with the
+    /// contacts detected anew before each part (before the first too when
+    /// `detect_first`); the stats of all of them. Stops after a part whose state is not
+    /// finite (the caller's check then names the step), and after one Newton did not
+    /// converge when `stop_unconverged`.
+    fn step_in_parts(
         &mut self,
         t_start_s: f64,
         t_end_s: f64,
+        fractions: &[f64],
+        detect_first: bool,
+        stop_unconverged: bool,
         chemistry_advanced: bool,
     ) -> StepStats {
         let mut t = t_start_s;
         let mut merged: Option<StepStats> = None;
-        for (k, fraction) in CONTACT_EVENT_SUBSTEPS.iter().enumerate() {
-            if k > 0 {
+        for (k, fraction) in fractions.iter().enumerate() {
+            if k > 0 || detect_first {
                 self.detect_contacts();
             }
-            let last = k + 1 == CONTACT_EVENT_SUBSTEPS.len();
+            let last = k + 1 == fractions.len();
             let t_next = if last {
                 t_end_s
             } else {
@@ -300,18 +313,19 @@ impl Simulation {
             let stats = self.mechanics_step(t_next, fraction * self.dt_s);
             let stats = merged.map_or(stats, |m| m.then(stats));
             merged = Some(stats);
-            if self.first_non_finite(&stats, chemistry_advanced).is_some() {
+            if self.first_non_finite(&stats, chemistry_advanced).is_some()
+                || (stop_unconverged && !stats.converged)
+            {
                 break;
             }
             t = t_next;
         }
-        merged.expect("at least one sub-step")
+        merged.expect("at least one part")
     }
 
     /// Take the step from `start` (state and stepper history) to `t_end_s` again, cut into
-    /// each of [`RETAKE_PARTS`] equal parts in turn until every part converges, with the
-    /// contacts detected anew before each part; the finest cut is taken whole whatever
-    /// its parts do. The stats of the cut kept.
+    /// each of [`RETAKE_PARTS`] equal parts in turn until every part converges; the
+    /// finest cut is taken whole whatever its parts do. The stats of the cut kept.
     fn retake_in_parts(
         &mut self,
         start: (BodyState, StepperHistory),
@@ -319,35 +333,26 @@ impl Simulation {
         t_end_s: f64,
         chemistry_advanced: bool,
     ) -> StepStats {
-        let dt_s = t_end_s - t_start_s;
-        let mut merged: Option<StepStats> = None;
-        for (attempt, parts) in RETAKE_PARTS.iter().enumerate() {
+        let mut kept = None;
+        for (attempt, &parts) in RETAKE_PARTS.iter().enumerate() {
             let finest = attempt + 1 == RETAKE_PARTS.len();
             self.state.clone_from(&start.0);
             self.stepper.restore_history(start.1.clone());
-            merged = None;
-            for k in 1..=*parts {
-                self.detect_contacts();
-                let t_next = if k == *parts {
-                    t_end_s
-                } else {
-                    t_start_s + k as f64 * dt_s / *parts as f64
-                };
-                let stats = self.mechanics_step(t_next, dt_s / *parts as f64);
-                let stats = merged.map_or(stats, |m| m.then(stats));
-                merged = Some(stats);
-                if self.first_non_finite(&stats, chemistry_advanced).is_some() {
-                    return stats;
-                }
-                if !stats.converged && !finest {
-                    break;
-                }
+            let fractions = vec![1.0 / parts as f64; parts];
+            let stats = self.step_in_parts(
+                t_start_s,
+                t_end_s,
+                &fractions,
+                true,
+                !finest,
+                chemistry_advanced,
+            );
+            if stats.converged || self.first_non_finite(&stats, chemistry_advanced).is_some() {
+                return stats;
             }
-            if merged.is_some_and(|m| m.converged) {
-                break;
-            }
+            kept = Some(stats);
         }
-        merged.expect("at least one part")
+        kept.expect("at least one cut")
     }
 
     /// Detect the contacts at the current pose (with the water the gel faces pour into
