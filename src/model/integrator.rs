@@ -1105,8 +1105,8 @@ impl Stepper {
             x.iter_mut().zip(&d).for_each(|(x, d)| *x += step * d);
             r.iter_mut().zip(&hd).for_each(|(r, hd)| *r -= step * hd);
             z.copy_from_slice(&r);
-            // P was factorable above (with its shift), so it still is.
-            self.tree.solve(&mut z).ok()?;
+            // The factorisation of P above (with its shift) serves every iteration.
+            self.tree.solve_factored(&mut z);
             let rz_next = dot(&r, &z);
             // Residual 1e-12 of the first in the P⁻¹ norm (1e-6 in norm): far below the
             // Newton tolerance on the update, so Newton keeps its quadratic rate.

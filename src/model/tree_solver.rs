@@ -72,16 +72,23 @@ impl BlockTree {
         }
     }
 
-    /// Solve H x = rhs in place of `rhs`. Leaves the matrix (`diag`, `coupling`)
-    /// unchanged; allocates nothing.
+    /// Solve H x = rhs in place of `rhs`: [`BlockTree::factorize`], then
+    /// [`BlockTree::solve_factored`]. Leaves the matrix (`diag`, `coupling`) unchanged;
+    /// allocates nothing.
     pub fn solve(&mut self, rhs: &mut [Vector6<f64>]) -> Result<(), NotPositiveDefinite> {
+        self.factorize()?;
+        self.solve_factored(rhs);
+        Ok(())
+    }
+
+    /// Factorise the current matrix (block LDLᵀ, leaves first) into the workspace that
+    /// [`BlockTree::solve_factored`] uses; the matrix itself is left unchanged. With
+    /// D_i = L Lᵀ and Y = L⁻¹ B, the parent's pivot loses Bᵀ D_i⁻¹ B = YᵀY.
+    pub fn factorize(&mut self) -> Result<(), NotPositiveDefinite> {
         self.factor.copy_from_slice(&self.diag);
-        // Forward elimination, leaves first: with D_i = L Lᵀ, Y = L⁻¹ B and z = L⁻¹ r,
-        // the parent's pivot loses Bᵀ D_i⁻¹ B = YᵀY and its right-hand side Yᵀz.
         for &i in &self.order {
             let l =
                 cholesky_in_place(&mut self.factor[i]).ok_or(NotPositiveDefinite { node: i })?;
-            forward_substitute(&l, &mut rhs[i]);
             if let Some(p) = self.parent[i] {
                 let mut y = self.coupling[i];
                 for k in 0..6 {
@@ -90,9 +97,22 @@ impl BlockTree {
                     y.set_column(k, &c);
                 }
                 self.factor[p] -= y.tr_mul(&y);
-                let update = y.tr_mul(&rhs[i]);
-                rhs[p] -= update;
                 self.reduced[i] = y;
+            }
+        }
+        Ok(())
+    }
+
+    /// Solve with the last successful [`BlockTree::factorize`], in place of `rhs`: one
+    /// factorisation serves many solves (the integrator's conjugate gradients apply it
+    /// at every iteration).
+    pub fn solve_factored(&self, rhs: &mut [Vector6<f64>]) {
+        // Forward, leaves first: z = L⁻¹ r, and the parent's right-hand side loses Yᵀz.
+        for &i in &self.order {
+            forward_substitute(&self.factor[i], &mut rhs[i]);
+            if let Some(p) = self.parent[i] {
+                let update = self.reduced[i].tr_mul(&rhs[i]);
+                rhs[p] -= update;
             }
         }
         // Back substitution, roots first: x_i = L⁻ᵀ (z_i − Y x_parent).
@@ -103,7 +123,6 @@ impl BlockTree {
             }
             backward_substitute(&self.factor[i], &mut rhs[i]);
         }
-        Ok(())
     }
 }
 
