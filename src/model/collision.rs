@@ -115,6 +115,63 @@ impl PhysicsHooks for NeighbourFilter {
     }
 }
 
+/// Skips far piece–plane pairs. A plane's box is unbounded, so the broad phase pairs
+/// every piece with every plane, and rapier would build an empty manifold each step for
+/// each piece that is nowhere near it (most of a rocking walker's limbs). A piece whose
+/// lowest corner is more than twice the prediction distance above a plane can have no
+/// contact point with it.
+#[derive(Debug, Clone)]
+struct PlaneReach {
+    /// A point and the outward unit normal of each obstacle that is a plane, by index.
+    planes: Vec<Option<(Vector3<f64>, Vector3<f64>)>>,
+    /// Height of a piece's lowest corner above a plane beyond which the pair is skipped, m.
+    reach_m: f64,
+}
+
+impl PlaneReach {
+    fn out_of_reach(&self, context: &PairFilterContext) -> bool {
+        let first = &context.colliders[context.collider1];
+        let second = &context.colliders[context.collider2];
+        let (piece, obstacle) = if first.user_data < OBSTACLE_TAG {
+            (first, second)
+        } else {
+            (second, first)
+        };
+        if obstacle.user_data < OBSTACLE_TAG {
+            return false;
+        }
+        let Some((point, normal)) = self.planes[(obstacle.user_data - OBSTACLE_TAG) as usize]
+        else {
+            return false;
+        };
+        let Some(cuboid) = piece.shape().as_cuboid() else {
+            return false;
+        };
+        let pose = piece.position();
+        // How far the box reaches below its centre along the normal: Σ h_k |n·R e_k|.
+        let n = pose.rotation.inverse() * to_glam(&normal);
+        let h = cuboid.half_extents;
+        let depth = h.x * n.x.abs() + h.y * n.y.abs() + h.z * n.z.abs();
+        normal.dot(&(from_glam(pose.translation) - point)) - depth > self.reach_m
+    }
+}
+
+/// The contact filter of detection: far piece–plane pairs and neighbours are skipped.
+#[derive(Debug, Clone)]
+struct PairFilter {
+    neighbours: NeighbourFilter,
+    planes: PlaneReach,
+}
+
+impl PhysicsHooks for PairFilter {
+    fn filter_contact_pair(&self, context: &PairFilterContext) -> Option<SolverFlags> {
+        if self.planes.out_of_reach(context) {
+            return None;
+        }
+        self.neighbours.filter_contact_pair(context)
+    }
+}
+
 /// rapier's detection state for one body and its surroundings.
 #[derive(Clone)]
 pub struct CollisionWorld {
@@ -132,7 +189,7 @@ pub struct CollisionWorld {
     pieces: Vec<ColliderHandle>,
     piece_lengths_m: Vec<f64>,
     obstacles: Vec<Obstacle>,
-    filter: NeighbourFilter,
+    filter: PairFilter,
     prediction_m: f64,
     /// Pairs with contact points, (lower tag, higher tag, handles), reused every step.
     touching: Vec<(u128, u128, ColliderHandle, ColliderHandle)>,
@@ -258,9 +315,6 @@ impl CollisionWorld {
                     .active_collision_types(ActiveCollisionTypes::all()),
             );
         }
-        let filter = NeighbourFilter {
-            excluded: excluded_neighbours(body, lengths_m),
-        };
         let (length_unit, normalized_prediction_distance) =
             broad_phase_length_unit(settings.length_unit_m, lengths_m);
         let params = IntegrationParameters {
@@ -292,7 +346,23 @@ impl CollisionWorld {
             pieces,
             piece_lengths_m: lengths_m.to_vec(),
             obstacles: obstacles.to_vec(),
-            filter,
+            filter: PairFilter {
+                neighbours: NeighbourFilter {
+                    excluded: excluded_neighbours(body, lengths_m),
+                },
+                planes: PlaneReach {
+                    planes: obstacles
+                        .iter()
+                        .map(|obstacle| match obstacle {
+                            Obstacle::Plane {
+                                point_m, normal, ..
+                            } => Some((*point_m, normal.normalize())),
+                            Obstacle::Box { .. } => None,
+                        })
+                        .collect(),
+                    reach_m: 2.0 * params.prediction_distance(),
+                },
+            },
             prediction_m: params.prediction_distance(),
             params,
             touching: Vec::new(),
@@ -349,7 +419,8 @@ impl CollisionWorld {
 
     /// [`CollisionWorld::detect`] as it was before issue 7, through rapier's
     /// `CollisionPipeline` (its broad phase at length unit 1, every pair of pieces a
-    /// narrow-phase pair): the reference that the pruned detection must reproduce.
+    /// narrow-phase pair) and without [`PlaneReach`]: the reference that the pruned
+    /// detection must reproduce.
     #[cfg(test)]
     pub(crate) fn detect_through_collision_pipeline(
         &mut self,
@@ -367,7 +438,8 @@ impl CollisionWorld {
             &mut self.narrow_phase,
             &mut self.bodies,
             &mut self.colliders,
-            &self.filter,
+            // Unpruned: every piece–plane pair gets its manifold.
+            &self.filter.neighbours,
             &(),
         );
         self.collect_points(body, config, lengths_m, law, out);
@@ -377,6 +449,23 @@ impl CollisionWorld {
     #[cfg(test)]
     pub(crate) fn narrow_phase_pairs(&self) -> usize {
         self.narrow_phase.contact_pairs().count()
+    }
+
+    /// Number of contact manifolds, points or not, that rapier built in its last
+    /// detection between a piece and an obstacle (a pair the filter skipped has none).
+    #[cfg(test)]
+    pub(crate) fn obstacle_manifolds(&self) -> usize {
+        self.narrow_phase
+            .contact_pairs()
+            .filter(|pair| {
+                let tag = |handle: ColliderHandle| self.colliders[handle].user_data;
+                tag(pair.collider1).max(tag(pair.collider2)) >= OBSTACLE_TAG
+            })
+            .map(|pair| match &pair.contacts {
+                PairContacts::Rigid(rigid) => rigid.manifolds.len(),
+                _ => 0,
+            })
+            .sum()
     }
 
     /// The contact points of the narrow phase's pairs, ordered by piece and partner (not

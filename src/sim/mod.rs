@@ -716,12 +716,12 @@ mod tests {
                 "chemistry_dt_s: 0.5",
                 "chemistry_dt_s: 0.5\n  max_newton_iterations: 200",
             );
-        // (scene, steps, fewest steps with contact points): the walker stands on its
-        // floor but for brief hops as it rocks (984 of 1000 steps touch); the strip's ends
-        // meet after about 6 s.
-        for (yaml, steps, touching) in [
-            (shipped_yaml("walker_floor_lit"), 1000, 900),
-            (curl, 800, 100),
+        // (scene, steps, fewest steps with contact points, whether it has a floor): the
+        // walker stands on its floor but for brief hops as it rocks (984 of 1000 steps
+        // touch); the strip's ends meet after about 6 s.
+        for (yaml, steps, touching, has_floor) in [
+            (shipped_yaml("walker_floor_lit"), 1000, 900, true),
+            (curl, 800, 100, false),
         ] {
             // One detection per step, at its start: no contact-event sub-steps.
             let mut scene = Scene::from_yaml_str(&yaml).unwrap();
@@ -730,6 +730,7 @@ mod tests {
             let mut reference = sim.collision.clone().expect("detects contacts");
             let mut points = Vec::new();
             let (mut steps_touching, mut pairs, mut reference_pairs) = (0, 0, 0);
+            let (mut manifolds, mut reference_manifolds) = (0, 0);
             for step in 0..steps {
                 let start = sim.state.config.clone();
                 sim.step().unwrap();
@@ -751,6 +752,8 @@ mod tests {
                 steps_touching += usize::from(!points.is_empty());
                 pairs += sim.collision.as_ref().unwrap().narrow_phase_pairs();
                 reference_pairs += reference.narrow_phase_pairs();
+                manifolds += sim.collision.as_ref().unwrap().obstacle_manifolds();
+                reference_manifolds += reference.obstacle_manifolds();
             }
             assert!(
                 steps_touching >= touching,
@@ -760,6 +763,14 @@ mod tests {
                 3 * pairs < reference_pairs,
                 "{pairs} vs {reference_pairs} pairs"
             );
+            if has_floor {
+                // Every piece pairs with the unbounded floor in both; those that rock off it
+                // get no manifold from it here (PlaneReach): 3379 against 25000 in 1000 steps.
+                assert!(
+                    manifolds < reference_manifolds,
+                    "{manifolds} vs {reference_manifolds} floor manifolds"
+                );
+            }
         }
     }
 
