@@ -1,6 +1,7 @@
 //! Criterion benchmarks of the step cost (issue 7 item 2): one mechanics step against the
 //! segment count (a clamped strip in a field, a free strip in water, the walker on a
-//! floor, where contact detection dominates), and one photochemistry column step
+//! floor, where contact detection dominates, a strip curled onto itself, where every
+//! step solves piece–piece contacts), and one photochemistry column step
 //! against the layer count. `cargo bench --bench step_cost`; throughput is per segment
 //! (per layer), so linear cost shows as a constant time per element.
 //!
@@ -93,6 +94,25 @@ fn mechanics(c: &mut Criterion) {
         200,
         // One 0.7 Hz gait cycle at 5 ms.
         286,
+    );
+    // The stability suite's 4800 mW/cm² curl: its pieces first touch each other at ≈ 3.9
+    // s at 15 to 60 segments, and every step of the timed window (8–9 s) solves
+    // piece–piece contacts (the conjugate-gradient path).
+    let curl = include_str!("../launch_configs/strip_lit.yaml")
+        .replace("intensity_mw_per_cm2: 96", "intensity_mw_per_cm2: 4800")
+        .replace("preset: sp1", "preset: sp1\n  swelling_time_s: 10")
+        .replace(
+            "chemistry_dt_s: 0.5",
+            "chemistry_dt_s: 0.5\n  max_newton_iterations: 200",
+        );
+    steps(
+        c,
+        "step/strip_curled_onto_itself",
+        &curl,
+        &[15, 30, 60],
+        800,
+        // 1 s at 10 ms.
+        100,
     );
 }
 
