@@ -356,7 +356,7 @@ impl CollisionWorld {
                         .map(|obstacle| match obstacle {
                             Obstacle::Plane {
                                 point_m, normal, ..
-                            } => Some((*point_m, normal.normalize())),
+                            } => Some((*point_m, *normal)),
                             Obstacle::Box { .. } => None,
                         })
                         .collect(),
