@@ -509,8 +509,14 @@ fn twenty_millisecond_steps_converge() {
 /// Steep incline with high friction: the dark, field-free walker in water on a 60°
 /// incline with μ = 5 (tan 60° = 1.7 < μ: it must stick). Passes on **finite** and on
 /// sticking: friction is regularised so that a sticking contact creeps at most at
-/// v_slip·|f_t|/(μN) = v_slip·tan a/μ (3.5 µm/s at the default v_slip = 10 µm/s);
-/// measured over 1–3 s after landing.
+/// v_slip·|f_t|/(μN), with equality in the stick branch of the regularised friction,
+/// and sliding past μN would move faster than v_slip itself, 2.9× the bound at μ = 5.
+/// Friction carries the whole downhill load W sin a (W the net
+/// weight), while the penalty's N is less than W cos a as long as the squeeze film under
+/// the flat sheet still carries part of it, so the bound is v_slip·W sin a/(μ N) with the
+/// penalty's N of each step, averaged over the window (the creep is the window's mean
+/// speed): v_slip·tan a/μ = 3.5 µm/s once the film has drained. Measured over 1–3 s after
+/// landing.
 #[test]
 fn steep_incline_with_high_friction_sticks() {
     let scene = shipped_scene(
@@ -526,21 +532,44 @@ fn steep_incline_with_high_friction_sticks() {
             ),
         ],
     );
+    let incline = 60f64.to_radians();
+    let v_slip = scene.solver.slip_speed_m_per_s;
+    let water = Medium::water_20c();
     let mut at_1s = None;
+    let (mut bound_sum, mut samples) = (0.0, 0usize);
     let sim = run_converged(&scene, 3.0, |sim| {
-        if at_1s.is_none() && sim.time_s() >= 1.0 - 1e-9 {
+        if sim.time_s() < 1.0 - 1e-9 {
+            return;
+        }
+        if at_1s.is_none() {
             at_1s = Some((sim.time_s(), Vector3::from(sim.observe().centroid_m)));
         }
+        let net_weight_n: f64 = sim
+            .body()
+            .segments
+            .iter()
+            .zip(&sim.mechanics().length_m)
+            .map(|(seg, len)| {
+                let displaced = water.density_kg_per_m3 * len * seg.width_m * seg.thickness_m;
+                (seg.mass_kg - displaced) * gelsim::model::constants::STANDARD_GRAVITY_M_PER_S2
+            })
+            .sum();
+        let penalty_n: f64 = sim.contacts().iter().map(|c| c.lagged_normal_force_n).sum();
+        bound_sum += v_slip * net_weight_n * incline.sin() / (5.0 * penalty_n);
+        samples += 1;
     });
     let (t1, x1) = at_1s.unwrap();
     let speed = (Vector3::from(sim.observe().centroid_m) - x1).norm() / (sim.time_s() - t1);
-    let bound = scene.solver.slip_speed_m_per_s * 60f64.to_radians().tan() / 5.0;
+    let bound = bound_sum / samples as f64;
     eprintln!(
-        "60° incline: creep {:.3} µm/s, bound {:.3} µm/s",
+        "60° incline: creep {:.3} µm/s, bound {:.3} µm/s (v_slip tan a/μ = {:.3})",
         1e6 * speed,
-        1e6 * bound
+        1e6 * bound,
+        1e6 * v_slip * incline.tan() / 5.0
     );
-    assert!(speed <= bound, "slides at {speed} m/s");
+    // 5 %: the stick branch meets the bound itself, up to N lagging one step and the
+    // film's share changing over the window.
+    assert!(speed <= 1.05 * bound, "slides at {speed} m/s");
 }
 
 /// A 30-minute exposure: the shipped sp1 strip under 96 mW/cm² from above for 1800 s

@@ -458,3 +458,117 @@ fn flexible_segment(
         wire_alignment: c * c,
     }
 }
+
+/// The limbs (or strips) of a body as chains of flexible pieces: for every piece, the
+/// piece jointed to its −x end and the one jointed to its +x end (`None` at a chain's
+/// ends, beside the rigid hub, which ends its limbs, and past a piece with several
+/// children at its tip), and how much of its chain lies past each end.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Chains {
+    /// (−x neighbour, +x neighbour) of every piece.
+    pub neighbours: Vec<(Option<usize>, Option<usize>)>,
+    /// Length of the chain past the piece's −x and +x ends, m ([`Chains::update_reach`]).
+    pub reach_m: Vec<(f64, f64)>,
+}
+
+impl Chains {
+    /// The chains of `body`, their reach at `lengths_m`.
+    pub fn of(body: &Body, lengths_m: &[f64]) -> Self {
+        let n = body.segments.len();
+        let mut neighbours = vec![(None, None); n];
+        let mut children = vec![0usize; n];
+        for j in &body.joints {
+            if let Attachment::SegmentTip(p) = j.parent {
+                neighbours[j.child].0 = Some(p);
+                neighbours[p].1 = Some(j.child);
+                children[p] += 1;
+            }
+        }
+        for i in 0..n {
+            if children[i] > 1 {
+                neighbours[i].1 = None;
+            }
+            if neighbours[i].0.is_some_and(|p| children[p] > 1) {
+                neighbours[i].0 = None;
+            }
+        }
+        let mut chains = Chains {
+            neighbours,
+            reach_m: vec![(0.0, 0.0); n],
+        };
+        chains.update_reach(lengths_m);
+        chains
+    }
+
+    /// Recompute the reach for pieces `lengths_m` long.
+    pub fn update_reach(&mut self, lengths_m: &[f64]) {
+        for root in 0..self.neighbours.len() {
+            if self.neighbours[root].0.is_some() {
+                continue;
+            }
+            let mut total = lengths_m[root];
+            let mut piece = root;
+            while let Some(next) = self.neighbours[piece].1 {
+                total += lengths_m[next];
+                piece = next;
+            }
+            let (mut before, mut piece) = (0.0, Some(root));
+            while let Some(i) = piece {
+                self.reach_m[i] = (before, total - before - lengths_m[i]);
+                before += lengths_m[i];
+                piece = self.neighbours[i].1;
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::material::Material;
+
+    /// The walker's four limbs are four chains that end at the hub; a piece's reach adds
+    /// up to its limb's length with it.
+    #[test]
+    fn limbs_are_chains_that_end_at_the_hub() {
+        let material = Material::preset("sp1_walker").unwrap();
+        let sheet = Sheet {
+            thickness_m: 0.5e-3,
+            wire_angle_rad: 0.0,
+        };
+        let geometry = WalkerGeometry {
+            hub_length_m: 2.5e-3,
+            hub_width_m: 2.5e-3,
+            leg_length_m: 2.5e-3,
+            arm_length_m: 3e-3,
+            limb_width_m: 1.5e-3,
+            segments_per_limb: 4,
+        };
+        let body = Body::walker(&material, sheet, &geometry);
+        let lengths: Vec<f64> = body.segments.iter().map(|s| s.length_m).collect();
+        let chains = Chains::of(&body, &lengths);
+        assert_eq!(
+            chains.neighbours[0],
+            (None, None),
+            "the hub ends every limb"
+        );
+        let roots: Vec<usize> = (1..body.segments.len())
+            .filter(|&i| chains.neighbours[i].0.is_none())
+            .collect();
+        assert_eq!(roots.len(), 4);
+        for root in roots {
+            let mut piece = root;
+            let mut count = 1;
+            while let Some(next) = chains.neighbours[piece].1 {
+                assert_eq!(chains.neighbours[next].0, Some(piece));
+                piece = next;
+                count += 1;
+            }
+            assert_eq!(count, 4);
+            let limb: f64 = chains.reach_m[root].1 + lengths[root];
+            let (before, after) = chains.reach_m[piece];
+            // Sums of a few mm-long pieces: rounding at 1e-19 m.
+            assert!((before + lengths[piece] - limb).abs() < 1e-15 && after.abs() < 1e-15);
+        }
+    }
+}

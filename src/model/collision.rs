@@ -17,10 +17,10 @@
 //! ([`broad_phase_length_unit`]), with the prediction distance unchanged, so only pieces
 //! that come near each other pair up.
 
-use super::body::{Attachment, Body};
+use super::body::{Attachment, Body, Chains};
 use super::contact::{ContactLaw, ContactPoint, Partner};
 use super::integrator::Configuration;
-use super::squeeze_film::face_damping_n_s_per_m;
+use super::squeeze_film::{FilmProfile, film_share};
 use nalgebra::{UnitQuaternion, Vector3};
 use rapier3d_f64::glamx::{DQuat, DVec3};
 use rapier3d_f64::prelude::{
@@ -188,6 +188,8 @@ pub struct CollisionWorld {
     params: IntegrationParameters,
     pieces: Vec<ColliderHandle>,
     piece_lengths_m: Vec<f64>,
+    /// The body's limbs, along which a squeeze film extends past a piece.
+    chains: Chains,
     obstacles: Vec<Obstacle>,
     filter: PairFilter,
     prediction_m: f64,
@@ -345,6 +347,7 @@ impl CollisionWorld {
             pipeline: DetectionPipeline::new(),
             pieces,
             piece_lengths_m: lengths_m.to_vec(),
+            chains: Chains::of(body, lengths_m),
             obstacles: obstacles.to_vec(),
             filter: PairFilter {
                 neighbours: NeighbourFilter {
@@ -406,14 +409,19 @@ impl CollisionWorld {
 
     /// Move the colliders to `config`, resizing pieces whose length changed.
     fn place_pieces(&mut self, body: &Body, config: &Configuration, lengths_m: &[f64]) {
+        let mut resized = false;
         for (i, handle) in self.pieces.iter().enumerate() {
             let collider = &mut self.colliders[*handle];
             if lengths_m[i] != self.piece_lengths_m[i] {
                 let s = &body.segments[i];
                 collider.set_shape(piece_shape(lengths_m[i], s.width_m, s.thickness_m));
                 self.piece_lengths_m[i] = lengths_m[i];
+                resized = true;
             }
             collider.set_position(pose(&config.position_m[i], &config.orientation[i]));
+        }
+        if resized {
+            self.chains.update_reach(lengths_m);
         }
     }
 
@@ -549,6 +557,8 @@ impl CollisionWorld {
                 };
                 let n1_world = from_glam(frame1 * to_glam(&n1));
                 let normal = if flipped { n1_world } else { -n1_world };
+                let normal = normal.normalize();
+                let first = out.len();
                 for contact in &manifold.points {
                     let (local_piece, local_other) = if flipped {
                         (contact.local_p2, contact.local_p1)
@@ -566,7 +576,7 @@ impl CollisionWorld {
                         piece,
                         local_m: from_glam(local_piece),
                         partner,
-                        normal: normal.normalize(),
+                        normal,
                         friction,
                         stiffness_n_per_m,
                         lagged_normal_force_n: 0.0,
@@ -575,23 +585,30 @@ impl CollisionWorld {
                     };
                     let gap = point.gap_m(&config.position_m, &config.orientation);
                     point.lagged_normal_force_n = stiffness_n_per_m * (-gap).max(0.0);
-                    if let Some(mu) = law.film_viscosity_pa_s {
-                        let seg = &body.segments[piece];
-                        // The film under a face tilted to the solid is a wedge: take its
-                        // mean thickness, the gap at the face centre (the centre's height
-                        // along the normal less the half-thickness), not the corner's.
-                        let partner_world = point.partner_world_m(config);
-                        let face_normal = config.orientation[piece] * Vector3::z();
-                        let film = point
-                            .normal
-                            .dot(&(config.position_m[piece] - partner_world))
-                            - 0.5 * seg.thickness_m * point.normal.dot(&face_normal).abs();
-                        // The manifold's points share the face's film.
-                        point.squeeze_n_s_per_m =
-                            face_damping_n_s_per_m(mu, lengths_m[piece], seg.width_m, film)
-                                / manifold.points.len() as f64;
-                    }
                     out.push(point);
+                }
+                if let (Some(mu), Some(surface)) = (
+                    law.film_viscosity_pa_s,
+                    out.get(first).map(|p| p.partner_world_m(config)),
+                ) {
+                    // The manifold's points share the face's film (the face it meets is
+                    // flat, so any of its points gives the surface), leaning toward where
+                    // its pressure acts.
+                    let seg = &body.segments[piece];
+                    let profile = FilmProfile::of_piece(
+                        piece,
+                        config,
+                        lengths_m,
+                        seg.thickness_m,
+                        &self.chains,
+                        (&normal, &surface),
+                        self.prediction_m,
+                    );
+                    let share = film_share(mu, lengths_m[piece], seg.width_m, &profile);
+                    let along: Vec<f64> = out[first..].iter().map(|p| p.local_m.x).collect();
+                    for (point, w) in out[first..].iter_mut().zip(share.point_weights(&along)) {
+                        point.squeeze_n_s_per_m = w * share.damping_n_s_per_m;
+                    }
                 }
             }
         }

@@ -1,47 +1,297 @@
 //! Squeeze-film (lubrication) resistance of the water between a gel piece and a solid it
-//! lies on: the Reynolds equation for two parallel plates closing or opening at ḣ.
+//! lies on: the Reynolds equation for a face closing on or opening from the solid at ḣ.
+//! It is what keeps a flat wet sheet on the floor (Stefan adhesion): lifting it needs
+//! water to flow into a micron gap, while an arch resting on its tips (edge contacts that
+//! pivot) feels almost nothing — the asymmetry behind the thesis's "flat sheet does not
+//! respond" (§4.3.3).
 //!
-//! For a rectangular face L × W (W ≤ L) at gap h the film pressure solves
-//! ∇²p = 12 μ ḣ / h³ with p = 0 at the edges, and the force is
-//! F = β(W/L) μ L W³ ḣ / h³, with β(λ) = 1 − (192/π⁵) λ Σ_{n odd} tanh(nπ/(2λ))/n⁵,
-//! the series solution of that Poisson problem (β → 1 for a long strip, 0.4217 for a
-//! square). It is what
-//! keeps a flat wet sheet on the floor (Stefan adhesion): lifting it needs water to flow
-//! into a micron gap, while an arch resting on its tips (edge contacts that pivot) feels
-//! almost nothing — the asymmetry behind the thesis's "flat sheet does not respond"
-//! (§4.3.3).
+//! A piece stands for a stretch of a limb, so its film is part of the limb's one film
+//! ([`FilmProfile`], [`film_share`]): the gap along the piece's axis s is the limb's own
+//! surface, h(s) = h_c + α s + ½ κ_n (s² − L²/4) (the arc through the joints bulges by
+//! κL²/8 off the chord), continued along the limb past the piece's ends; the width-mean
+//! pressure solves the Reynolds equation along the limb with the flow across the width as
+//! a leak; each piece takes the share that acts on it. So the pieces add up to the limb's
+//! film however finely it is cut. For a rectangle at a uniform gap the exact solution of
+//! ∇²p = 12 μ ḣ/h³ is F = β(W/L) μ L W³ ḣ/h³ (W ≤ L, β(λ) = 1 − (192/π⁵) λ Σ_{n odd}
+//! tanh(nπ/(2λ))/n⁵, 1 for a long strip, 0.4217 for a square); the leak is within
+//! 12.3 % of it (tested). The film used to be a flat plate per piece at the gap of its
+//! centre with p = 0 at the piece's own edges: on the lit walker's limb tips its
+//! dissipation fell by half with every doubling of the pieces (7.9, 4.9, 2.4, 1.1 nJ over
+//! 60 s at 3, 6, 12, 24 per limb), since a tip piece landing edge-on took its chord's
+//! slope, off the limb's by κL/2, and the cuts between pieces drained a flat limb's film.
 
-use std::f64::consts::PI;
+use super::body::Chains;
+use super::integrator::Configuration;
+use nalgebra::Vector3;
 
 /// Smallest film thickness, m: the roughness of gel and glass. Below it the film does not
 /// thin further (contact). The outcome is insensitive to it: at 10 µm a flat 7.5 mm sheet
 /// still needs ~10³ N·s/m to lift, so it stays put under µN loads.
 pub const MIN_FILM_M: f64 = 1e-6;
 
-/// Damping of a film of gap `gap_m` under a face `length_m` × `width_m`, N·s/m (F = c ḣ).
-pub fn face_damping_n_s_per_m(viscosity_pa_s: f64, length_m: f64, width_m: f64, gap_m: f64) -> f64 {
-    let (long, short) = if length_m >= width_m {
-        (length_m, width_m)
-    } else {
-        (width_m, length_m)
+/// The gap under a piece's face toward a solid along the piece's axis s (module docs):
+/// h(s) = h_c + α s + ½ κ_n (s² − L²/4) over the piece, s ∈ [−L/2, L/2], continued over
+/// the limb beyond its ends as far as `reach_m` (the limb's length past each end) or to
+/// where an arch turns away from the solid. Where the gap exceeds `drained_above_m` the
+/// film counts as drained (p = 0): contact detection finds the pieces only that far from
+/// the solid, so a piece beyond it, which cannot carry its share, must not have one, and a
+/// long piece must not carry the share of a part of the limb beyond it either (that would
+/// make coarse pieces hold a wider film than fine ones).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FilmProfile {
+    /// Gap at the face centre, m.
+    pub centre_gap_m: f64,
+    /// dh/ds of the chord: the solid's normal along the piece's axis.
+    pub slope: f64,
+    /// d²h/ds² of the limb's surface, 1/m: the solid's normal along the rate at which the
+    /// limb's axis turns (negative for an arch standing on the solid).
+    pub curvature_per_m: f64,
+    /// Length of the limb past the piece's −s and +s ends, m.
+    pub reach_m: (f64, f64),
+    /// Gap above which the film counts as drained, m.
+    pub drained_above_m: f64,
+}
+
+impl FilmProfile {
+    /// The profile under `piece` (at `config`, pieces `lengths_m` long, `thickness_m`
+    /// thick) toward a solid whose surface passes through `surface_m` with outward unit
+    /// `normal`, along the body's `chains`, drained above `drained_above_m`; the limb's
+    /// curvature is read from how its axis turns between the piece's chain neighbours.
+    pub fn of_piece(
+        piece: usize,
+        config: &Configuration,
+        lengths_m: &[f64],
+        thickness_m: f64,
+        chains: &Chains,
+        (normal, surface_m): (&Vector3<f64>, &Vector3<f64>),
+        drained_above_m: f64,
+    ) -> Self {
+        let axis = |i: usize| config.orientation[i] * Vector3::x();
+        let face_normal = config.orientation[piece] * Vector3::z();
+        // The gap at the face centre: the centre's height along the normal less the
+        // half-thickness of the face toward the solid.
+        let centre_gap_m = normal.dot(&(config.position_m[piece] - surface_m))
+            - 0.5 * thickness_m * normal.dot(&face_normal).abs();
+        let (before, after) = chains.neighbours[piece];
+        let (start, end, spacing) = match (before, after) {
+            (Some(b), Some(a)) => (
+                b,
+                a,
+                0.5 * lengths_m[b] + lengths_m[piece] + 0.5 * lengths_m[a],
+            ),
+            (Some(b), None) => (b, piece, 0.5 * (lengths_m[b] + lengths_m[piece])),
+            (None, Some(a)) => (piece, a, 0.5 * (lengths_m[piece] + lengths_m[a])),
+            (None, None) => (piece, piece, 1.0),
+        };
+        FilmProfile {
+            centre_gap_m,
+            slope: normal.dot(&axis(piece)),
+            curvature_per_m: normal.dot(&(axis(end) - axis(start))) / spacing,
+            reach_m: chains.reach_m[piece],
+            drained_above_m,
+        }
+    }
+
+    fn gap_m(&self, s: f64, length_m: f64) -> f64 {
+        let h = self.centre_gap_m
+            + self.slope * s
+            + 0.5 * self.curvature_per_m * (s * s - 0.25 * length_m * length_m);
+        h.max(MIN_FILM_M)
+    }
+
+    /// Where the film ends on each side, s: the limb's end, or the crest of an arch
+    /// beyond the piece (past it the surface turns back toward the solid, a part of the
+    /// limb this continuation no longer describes).
+    fn domain(&self, length_m: f64) -> (f64, f64) {
+        let half = 0.5 * length_m;
+        let (mut lo, mut hi) = (-half - self.reach_m.0, half + self.reach_m.1);
+        if self.curvature_per_m < 0.0 {
+            let crest = -self.slope / self.curvature_per_m;
+            if crest > half {
+                hi = hi.min(crest);
+            } else if crest < -half {
+                lo = lo.max(crest);
+            }
+        }
+        (lo, hi)
+    }
+}
+
+/// Cells of the film's grid: the first where the face comes closest is a tenth of the
+/// distance over which the gap doubles there, each next one [`CELL_GROWTH`] times wider,
+/// none wider than the domain over [`MIN_CELLS`] or an eighth of the width (the leak's
+/// boundary layer at a domain end is W/√12 wide).
+const CELL_GROWTH: f64 = 1.15;
+const MIN_CELLS: f64 = 40.0;
+
+/// Node positions over [lo, hi], graded toward where the gap is least.
+fn film_grid(profile: &FilmProfile, length_m: f64, width_m: f64, lo: f64, hi: f64) -> Vec<f64> {
+    let c = profile.curvature_per_m;
+    let vertex = (c > 0.0).then(|| -profile.slope / c);
+    let s0 = match vertex {
+        Some(v) if v > lo && v < hi => v,
+        _ if profile.gap_m(lo, length_m) < profile.gap_m(hi, length_m) => lo,
+        _ => hi,
     };
-    let lambda = short / long;
-    // Odd n up to 15: the truncated tail is below 1e-6 of β.
-    let series: f64 = (1..=15)
-        .step_by(2)
-        .map(|n| {
-            let n = f64::from(n);
-            (n * PI / (2.0 * lambda)).tanh() / n.powi(5)
-        })
-        .sum();
-    let beta = 1.0 - 192.0 / PI.powi(5) * lambda * series;
-    let h = gap_m.max(MIN_FILM_M);
-    beta * viscosity_pa_s * long * short.powi(3) / h.powi(3)
+    let h0 = profile.gap_m(s0, length_m);
+    let rise = (profile.slope + c * s0).abs() + (c.abs() * h0).sqrt();
+    let widest = ((hi - lo) / MIN_CELLS).min(0.125 * width_m);
+    let first = (0.1 * h0 / rise.max(f64::MIN_POSITIVE)).min(widest);
+    let side = |end: f64| {
+        let span = (end - s0).abs();
+        let mut nodes = Vec::new();
+        let (mut at, mut width) = (0.0, first);
+        while at + 0.5 * width < span {
+            at += width;
+            nodes.push(s0 + (end - s0).signum() * at.min(span));
+            width = (width * CELL_GROWTH).min(widest);
+        }
+        if span > 0.0 {
+            nodes.pop();
+            nodes.push(end);
+        }
+        nodes
+    };
+    let mut grid: Vec<f64> = side(lo).into_iter().rev().collect();
+    grid.push(s0);
+    grid.extend(side(hi));
+    grid
+}
+
+/// A piece's share of a film: its damping and where along the piece it acts.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FilmShare {
+    /// Damping, N·s/m (F = c ḣ for the face approaching as a whole).
+    pub damping_n_s_per_m: f64,
+    /// Centre of the film's pressure on the piece, along its axis from its centre, m.
+    pub centre_m: f64,
+}
+
+impl FilmShare {
+    /// How the share is split over contact points at axial positions `along_m` (the
+    /// piece frame's x), each weight ≥ 0, summing to 1: equal, tilted linearly toward
+    /// the centre of pressure (exactly onto it while no weight turns negative).
+    pub fn point_weights(&self, along_m: &[f64]) -> Vec<f64> {
+        let m = along_m.len() as f64;
+        let mean = along_m.iter().sum::<f64>() / m;
+        let spread: f64 = along_m.iter().map(|s| (s - mean).powi(2)).sum();
+        let tilt = if spread > 0.0 {
+            (self.centre_m - mean) / spread
+        } else {
+            0.0
+        };
+        let raw: Vec<f64> = along_m
+            .iter()
+            .map(|s| (1.0 / m + tilt * (s - mean)).max(0.0))
+            .collect();
+        let total: f64 = raw.iter().sum();
+        raw.iter().map(|w| w / total).collect()
+    }
+}
+
+/// The share of the film under a piece `length_m` long (along its axis) and `width_m`
+/// wide whose gap follows `profile`.
+///
+/// The width-mean pressure p of the film over the whole [`FilmProfile::domain`] solves the
+/// Reynolds equation along the axis with the flow across the width as a leak,
+/// (W h³ p′)′/(12 μ) − h³ p/(μ W) = W ḣ, p = 0 at the domain's ends and where the film
+/// is drained: a long strip
+/// across (each slice drains sideways as μ W³ ḣ/h³ per length) or along (W ≫ L: the
+/// one-dimensional problem) in its limits, and for a uniform gap
+/// μ L W³ ḣ/h³ (1 − tanh(kL/2)/(kL/2)), k = √12/W, at most 12.3 % above the rectangle's series
+/// (module docs; worst at L/W ≈ 0.46). The piece's damping is
+/// its share −W ∫ p ds over its own extent, so the pieces along a limb add up to the
+/// limb's film however finely it is cut. Solved by finite volumes on [`film_grid`].
+pub fn film_share(
+    viscosity_pa_s: f64,
+    length_m: f64,
+    width_m: f64,
+    profile: &FilmProfile,
+) -> FilmShare {
+    let (lo, hi) = profile.domain(length_m);
+    let s = film_grid(profile, length_m, width_m, lo, hi);
+    let n = s.len();
+    let cube = |x: f64| profile.gap_m(x, length_m).powi(3);
+    // Interior nodes 1..n−1 (p = 0 at both ends), per unit ḣ and in units of μ:
+    // flux coefficients W h³/12 at the cell faces, leak h³/W and source W per control
+    // volume.
+    let mut lower = vec![0.0; n];
+    let mut diag = vec![0.0; n];
+    let mut upper = vec![0.0; n];
+    let mut rhs = vec![0.0; n];
+    for i in 1..n - 1 {
+        if profile.gap_m(s[i], length_m) > profile.drained_above_m {
+            diag[i] = 1.0;
+            continue;
+        }
+        let (left, right) = (s[i] - s[i - 1], s[i + 1] - s[i]);
+        let volume = 0.5 * (left + right);
+        let a_left = width_m * cube(0.5 * (s[i] + s[i - 1])) / (12.0 * left);
+        let a_right = width_m * cube(0.5 * (s[i] + s[i + 1])) / (12.0 * right);
+        lower[i] = a_left;
+        upper[i] = a_right;
+        diag[i] = -(a_left + a_right) - cube(s[i]) / width_m * volume;
+        rhs[i] = width_m * volume;
+    }
+    // Thomas algorithm over the interior nodes.
+    for i in 2..n - 1 {
+        let m = lower[i] / diag[i - 1];
+        diag[i] -= m * upper[i - 1];
+        rhs[i] -= m * rhs[i - 1];
+    }
+    let mut p = vec![0.0; n];
+    for i in (1..n - 1).rev() {
+        p[i] = (rhs[i] - upper[i] * p[i + 1]) / diag[i];
+    }
+    // −W ∫ p ds over the piece, trapezoids clipped to [−L/2, L/2].
+    let (a, b) = (-0.5 * length_m, 0.5 * length_m);
+    let (mut share, mut moment) = (0.0, 0.0);
+    for i in 0..n - 1 {
+        let (x0, x1) = (s[i].max(a), s[i + 1].min(b));
+        if x1 <= x0 {
+            continue;
+        }
+        let at = |x: f64| p[i] + (p[i + 1] - p[i]) * (x - s[i]) / (s[i + 1] - s[i]);
+        let (p0, p1) = (at(x0), at(x1));
+        share += 0.5 * (p0 + p1) * (x1 - x0);
+        // ∫ p s ds of the linear piece.
+        moment += (x1 - x0) * (p0 * (2.0 * x0 + x1) + p1 * (x0 + 2.0 * x1)) / 6.0;
+    }
+    FilmShare {
+        damping_n_s_per_m: -viscosity_pa_s * width_m * share,
+        centre_m: if share != 0.0 { moment / share } else { 0.0 },
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::f64::consts::PI;
+
+    /// The exact film of a rectangle `length_m` × `width_m` at a uniform gap `gap_m`
+    /// (module docs), N·s/m: the reference the leak is checked against.
+    fn face_damping_n_s_per_m(viscosity_pa_s: f64, length_m: f64, width_m: f64, gap_m: f64) -> f64 {
+        let (long, short) = if length_m >= width_m {
+            (length_m, width_m)
+        } else {
+            (width_m, length_m)
+        };
+        let h = gap_m.max(MIN_FILM_M);
+        shape_factor(short / long) * viscosity_pa_s * long * short.powi(3) / h.powi(3)
+    }
+
+    /// β(λ) of a rectangle with sides in the ratio λ ≤ 1 (module docs).
+    fn shape_factor(lambda: f64) -> f64 {
+        // Odd n up to 15: the truncated tail is below 1e-6 of β.
+        let series: f64 = (1..=15)
+            .step_by(2)
+            .map(|n| {
+                let n = f64::from(n);
+                (n * PI / (2.0 * lambda)).tanh() / n.powi(5)
+            })
+            .sum();
+        1.0 - 192.0 / PI.powi(5) * lambda * series
+    }
 
     /// The shape factor tends to 1 for a long strip (as 1 − 0.63 W/L) and is 0.42173 for a
     /// square, the value of the converged series.
@@ -53,14 +303,143 @@ mod tests {
         assert!((square - 0.42173).abs() < 1e-5, "{square}");
     }
 
+    /// A flat face tilted by `slope` along its axis whose film ends with it.
+    fn isolated_face(centre_gap_m: f64, slope: f64) -> FilmProfile {
+        FilmProfile {
+            centre_gap_m,
+            slope,
+            curvature_per_m: 0.0,
+            reach_m: (0.0, 0.0),
+            drained_above_m: f64::INFINITY,
+        }
+    }
+
     /// Damping grows as h⁻³ and saturates at the roughness.
     #[test]
     fn inverse_cube_with_floor() {
-        let a = face_damping_n_s_per_m(1e-3, 2e-3, 1e-3, 1e-5);
-        let b = face_damping_n_s_per_m(1e-3, 2e-3, 1e-3, 2e-5);
-        assert!((a / b - 8.0).abs() < 1e-12);
-        let touching = face_damping_n_s_per_m(1e-3, 2e-3, 1e-3, -1e-6);
-        let at_floor = face_damping_n_s_per_m(1e-3, 2e-3, 1e-3, MIN_FILM_M);
-        assert_eq!(touching, at_floor);
+        let level = |h: f64| film_share(1e-3, 2e-3, 1e-3, &isolated_face(h, 0.0)).damping_n_s_per_m;
+        assert!((level(1e-5) / level(2e-5) - 8.0).abs() < 1e-12);
+        assert_eq!(level(-1e-6), level(MIN_FILM_M));
+    }
+
+    /// A uniform gap under a face that ends the film: the closed form of the leaky
+    /// strip (to the grid's second-order error, ≈ 1e-3 at 40 cells), close to the
+    /// rectangle's series, and the series itself in both strip limits.
+    #[test]
+    fn a_level_face_is_nearly_the_rectangle() {
+        let (mu, h) = (1e-3, 3e-6);
+        for (length, width) in [
+            (0.42e-3, 1.5e-3),
+            (2.5e-3, 2.5e-3),
+            (15e-3, 1.5e-3),
+            (0.05e-3, 50e-3),
+        ] {
+            let c = film_share(mu, length, width, &isolated_face(h, 0.0)).damping_n_s_per_m;
+            let half_kl = 12f64.sqrt() / width * length / 2.0;
+            let closed = mu * length * width.powi(3) / h.powi(3) * (1.0 - half_kl.tanh() / half_kl);
+            assert!(
+                (c / closed - 1.0).abs() < 2e-3,
+                "{length} x {width}: {c} vs {closed}"
+            );
+            // The width-mean leak overestimates the series by at most 12.3 % (at L/W ≈
+            // 0.46, over L/W from 0.01 to 100), and by 1.4 % or less past L/W = 40 or
+            // below L/W = 0.025, the two strip limits.
+            let series = face_damping_n_s_per_m(mu, length, width, h);
+            let bound = if (length / width - 1.0).abs() < 0.9 {
+                0.124
+            } else {
+                0.015
+            };
+            assert!(
+                (c / series - 1.0).abs() < bound,
+                "{length} x {width}: {c} vs {series}"
+            );
+        }
+    }
+
+    /// A face tilted by α with its low edge at h₀ (a wedge, long across): the closed form
+    /// of the one-dimensional Reynolds problem, 12 μ W G(r)/α³ with r = h₁/h₀ the gap
+    /// ratio of its edges and, from I_k = ∫ x^k/h³ dx in h = h₀ + αx,
+    /// G = a₂ − a₁²/a₀, a₀ = ½(1 − r⁻²), a₁ = (1 − r⁻¹) − a₀, a₂ = ln r − 2(1 − r⁻¹) + a₀.
+    #[test]
+    fn a_tilted_face_is_the_wedge() {
+        let (mu, length, width, h0, alpha) = (1e-3, 0.4e-3, 1.0, 1e-6, 0.2);
+        let wedge = isolated_face(h0 + 0.5 * alpha * length, alpha);
+        let c = film_share(mu, length, width, &wedge).damping_n_s_per_m;
+        let r = 1.0 + alpha * length / h0;
+        let a0 = 0.5 * (1.0 - r.powi(-2));
+        let a1 = (1.0 - 1.0 / r) - a0;
+        let a2 = r.ln() - 2.0 * (1.0 - 1.0 / r) + a0;
+        let closed = 12.0 * mu * width * (a2 - a1 * a1 / a0) / alpha.powi(3);
+        // Across-width drainage of a 1 m wide face is negligible (its leak is h²/W² ≈
+        // 1e-8 of the flux along); the graded grid's error is ≈ 1e-3.
+        assert!((c / closed - 1.0).abs() < 2e-3, "{c} vs {closed}");
+    }
+
+    /// The film under a curved limb landing on its tip is the same however finely the limb
+    /// is cut: each piece near the solid takes its share of the limb's one film.
+    #[test]
+    fn the_tip_film_of_an_arc_does_not_depend_on_the_pieces() {
+        // A 2.5 mm arch limb, curvature 85 1/m, tip tangent 0.25 rad to the floor, tip edge
+        // at 1 µm, cut into n equal pieces; piece k counted from the tip.
+        let (limb, kappa, tip_slope, h0) = (2.5e-3, 85.0, 0.25, 1e-6);
+        // Drained 0.15 mm off the floor (the walker's prediction distance): the film then
+        // ends inside some pieces, which must still add up.
+        let drained_above_m = 0.15e-3;
+        let film = |n: usize| -> f64 {
+            let len = limb / n as f64;
+            (0..n)
+                .map(|k| {
+                    // Distance from the tip to the piece's centre; its chord's slope and
+                    // centre gap on the arc h(u) = h₀ + α u − ½ κ u².
+                    let u = (k as f64 + 0.5) * len;
+                    let profile = FilmProfile {
+                        centre_gap_m: h0 + tip_slope * u
+                            - 0.5 * kappa * u * u
+                            - kappa * len * len / 8.0,
+                        // s runs toward the tip: dh/ds = −dh/du at the centre.
+                        slope: -(tip_slope - kappa * u),
+                        curvature_per_m: -kappa,
+                        reach_m: (limb - (k + 1) as f64 * len, k as f64 * len),
+                        drained_above_m,
+                    };
+                    film_share(1e-3, len, 1.5e-3, &profile).damping_n_s_per_m
+                })
+                .sum()
+        };
+        let (coarse, fine, finest) = (film(3), film(24), film(96));
+        // The pieces' shares of one solved film add up to it at any cut: they differ
+        // only by where the grid's nodes fall (a few 1e-4).
+        for (n, c) in [(3, coarse), (24, fine)] {
+            assert!(
+                (c / finest - 1.0).abs() < 2e-3,
+                "{n} pieces: {c} vs {finest}"
+            );
+        }
+    }
+
+    /// The contact points share the film so that it acts at its centre of pressure: two
+    /// points at the same place share it equally, corners at both ends of a piece in the
+    /// ratio that puts the centre where the pressure is.
+    #[test]
+    fn points_share_the_film_about_its_centre() {
+        let share = FilmShare {
+            damping_n_s_per_m: 1.0,
+            centre_m: 0.1e-3,
+        };
+        assert_eq!(share.point_weights(&[0.2e-3, 0.2e-3]), vec![0.5, 0.5]);
+        let ends = share.point_weights(&[-0.2e-3, -0.2e-3, 0.2e-3, 0.2e-3]);
+        let centre: f64 = ends
+            .iter()
+            .zip([-0.2e-3, -0.2e-3, 0.2e-3, 0.2e-3])
+            .map(|(w, s)| w * s)
+            .sum();
+        assert!((centre - 0.1e-3).abs() < 1e-18 && (ends.iter().sum::<f64>() - 1.0).abs() < 1e-15);
+        // A centre beyond the points puts all the film on the nearest.
+        let far = FilmShare {
+            centre_m: 0.5e-3,
+            ..share
+        };
+        assert_eq!(far.point_weights(&[-0.2e-3, 0.2e-3]), vec![0.0, 1.0]);
     }
 }
