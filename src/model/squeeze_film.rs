@@ -33,7 +33,7 @@ pub const MIN_FILM_M: f64 = 1e-6;
 /// h(s) = h_c + α s + ½ κ_n (s² − L²/4) over the piece, s ∈ [−L/2, L/2], continued over
 /// the limb beyond its ends as far as `reach_m` (the limb's length past each end) or to
 /// where an arch turns away from the solid. Where the gap exceeds `drained_above_m` the
-/// film counts as drained (p = 0): contact detection finds the pieces only that far from
+/// film counts as drained (p = 0, [`FilmProfile::domain`]): contact detection finds the pieces only that far from
 /// the solid, so a piece beyond it, which cannot carry its share, must not have one, and a
 /// long piece must not carry the share of a part of the limb beyond it either (that would
 /// make coarse pieces hold a wider film than fine ones).
@@ -99,13 +99,16 @@ impl FilmProfile {
         h.max(MIN_FILM_M)
     }
 
-    /// Where the film ends on each side, s: the limb's end, or the crest of an arch
-    /// beyond the piece (past it the surface turns back toward the solid, a part of the
-    /// limb this continuation no longer describes).
-    fn domain(&self, length_m: f64) -> (f64, f64) {
+    /// The film's extent along s, or `None` where the piece lies wholly in drained water:
+    /// the wetted stretch (gap at most `drained_above_m`) around the piece's lowest point,
+    /// within the limb's ends and short of the crest of an arch beyond the piece (past it
+    /// the surface turns back toward the solid, a part of the limb this continuation no
+    /// longer describes).
+    fn domain(&self, length_m: f64) -> Option<(f64, f64)> {
         let half = 0.5 * length_m;
         let (mut lo, mut hi) = (-half - self.reach_m.0, half + self.reach_m.1);
-        if self.curvature_per_m < 0.0 {
+        let c2 = 0.5 * self.curvature_per_m;
+        if c2 < 0.0 {
             let crest = -self.slope / self.curvature_per_m;
             if crest > half {
                 hi = hi.min(crest);
@@ -113,7 +116,46 @@ impl FilmProfile {
                 lo = lo.max(crest);
             }
         }
-        (lo, hi)
+        // The lowest point of the piece itself: an end, or the vertex of a valley.
+        let vertex = -self.slope / self.curvature_per_m;
+        let lowest = if c2 > 0.0 && vertex.abs() < half {
+            vertex
+        } else if self.gap_m(-half, length_m) < self.gap_m(half, length_m) {
+            -half
+        } else {
+            half
+        };
+        if self.gap_m(lowest, length_m) > self.drained_above_m {
+            return None;
+        }
+        // Where h(s) = c₀ + c₁ s + c₂ s² reaches the drained gap on either side.
+        let (c1, c0) = (
+            self.slope,
+            self.centre_gap_m - c2 * half * half - self.drained_above_m,
+        );
+        let crossings: Vec<f64> = if c2.abs() * half * half < 1e-9 * self.drained_above_m {
+            if c1 != 0.0 {
+                vec![-c0 / c1]
+            } else {
+                Vec::new()
+            }
+        } else {
+            let disc = c1 * c1 - 4.0 * c2 * c0;
+            if disc < 0.0 {
+                Vec::new()
+            } else {
+                let root = disc.sqrt();
+                vec![(-c1 - root) / (2.0 * c2), (-c1 + root) / (2.0 * c2)]
+            }
+        };
+        for x in crossings {
+            if x > lowest {
+                hi = hi.min(x);
+            } else if x < lowest {
+                lo = lo.max(x);
+            }
+        }
+        Some((lo, hi))
     }
 }
 
@@ -194,8 +236,8 @@ impl FilmShare {
 ///
 /// The width-mean pressure p of the film over the whole [`FilmProfile::domain`] solves the
 /// Reynolds equation along the axis with the flow across the width as a leak,
-/// (W h³ p′)′/(12 μ) − h³ p/(μ W) = W ḣ, p = 0 at the domain's ends and where the film
-/// is drained: a long strip
+/// (W h³ p′)′/(12 μ) − h³ p/(μ W) = W ḣ, p = 0 at the domain's ends (the limb's, or
+/// where the film is drained): a long strip
 /// across (each slice drains sideways as μ W³ ḣ/h³ per length) or along (W ≫ L: the
 /// one-dimensional problem) in its limits, and for a uniform gap
 /// μ L W³ ḣ/h³ (1 − tanh(kL/2)/(kL/2)), k = √12/W, at most 12.3 % above the rectangle's series
@@ -208,40 +250,39 @@ pub fn film_share(
     width_m: f64,
     profile: &FilmProfile,
 ) -> FilmShare {
-    let (lo, hi) = profile.domain(length_m);
+    let Some((lo, hi)) = profile.domain(length_m) else {
+        return FilmShare {
+            damping_n_s_per_m: 0.0,
+            centre_m: 0.0,
+        };
+    };
     let s = film_grid(profile, length_m, width_m, lo, hi);
     let n = s.len();
     let cube = |x: f64| profile.gap_m(x, length_m).powi(3);
-    // Interior nodes 1..n−1 (p = 0 at both ends), per unit ḣ and in units of μ:
-    // flux coefficients W h³/12 at the cell faces, leak h³/W and source W per control
-    // volume.
-    let mut lower = vec![0.0; n];
+    // Per unit ḣ and in units of μ: the flux coefficient W h³/(12 Δ) of each cell face,
+    // and for the interior nodes 1..n−1 (p = 0 at both ends) the leak h³/W and the source
+    // W over their control volumes.
+    let face: Vec<f64> = s
+        .windows(2)
+        .map(|c| width_m * cube(0.5 * (c[0] + c[1])) / (12.0 * (c[1] - c[0])))
+        .collect();
     let mut diag = vec![0.0; n];
-    let mut upper = vec![0.0; n];
     let mut rhs = vec![0.0; n];
     for i in 1..n - 1 {
-        if profile.gap_m(s[i], length_m) > profile.drained_above_m {
-            diag[i] = 1.0;
-            continue;
-        }
-        let (left, right) = (s[i] - s[i - 1], s[i + 1] - s[i]);
-        let volume = 0.5 * (left + right);
-        let a_left = width_m * cube(0.5 * (s[i] + s[i - 1])) / (12.0 * left);
-        let a_right = width_m * cube(0.5 * (s[i] + s[i + 1])) / (12.0 * right);
-        lower[i] = a_left;
-        upper[i] = a_right;
-        diag[i] = -(a_left + a_right) - cube(s[i]) / width_m * volume;
+        let volume = 0.5 * (s[i + 1] - s[i - 1]);
+        diag[i] = -(face[i - 1] + face[i]) - cube(s[i]) / width_m * volume;
         rhs[i] = width_m * volume;
     }
+    let (lower, upper) = (|i: usize| face[i - 1], |i: usize| face[i]);
     // Thomas algorithm over the interior nodes.
     for i in 2..n - 1 {
-        let m = lower[i] / diag[i - 1];
-        diag[i] -= m * upper[i - 1];
+        let m = lower(i) / diag[i - 1];
+        diag[i] -= m * upper(i - 1);
         rhs[i] -= m * rhs[i - 1];
     }
     let mut p = vec![0.0; n];
     for i in (1..n - 1).rev() {
-        p[i] = (rhs[i] - upper[i] * p[i + 1]) / diag[i];
+        p[i] = (rhs[i] - upper(i) * p[i + 1]) / diag[i];
     }
     // −W ∫ p ds over the piece, trapezoids clipped to [−L/2, L/2].
     let (a, b) = (-0.5 * length_m, 0.5 * length_m);
@@ -252,7 +293,8 @@ pub fn film_share(
             continue;
         }
         let at = |x: f64| p[i] + (p[i + 1] - p[i]) * (x - s[i]) / (s[i + 1] - s[i]);
-        let (p0, p1) = (at(x0), at(x1));
+        let p0 = if x0 == s[i] { p[i] } else { at(x0) };
+        let p1 = if x1 == s[i + 1] { p[i + 1] } else { at(x1) };
         share += 0.5 * (p0 + p1) * (x1 - x0);
         // ∫ p s ds of the linear piece.
         moment += (x1 - x0) * (p0 * (2.0 * x0 + x1) + p1 * (x0 + 2.0 * x1)) / 6.0;
