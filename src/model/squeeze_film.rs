@@ -450,11 +450,12 @@ mod tests {
                 .sum()
         };
         let (coarse, fine, finest) = (film(3), film(24), film(96));
-        // The pieces' shares of one solved film add up to it at any cut: they differ
-        // only by where the grid's nodes fall (a few 1e-4).
+        // The pieces' shares of one solved film add up to it at any cut: every piece of
+        // the wetted stretch solves the same film on the same grid, so the sums differ
+        // by the rounding of adding up the shares.
         for (n, c) in [(3, coarse), (24, fine)] {
             assert!(
-                (c / finest - 1.0).abs() < 2e-3,
+                (c / finest - 1.0).abs() < 1e-12,
                 "{n} pieces: {c} vs {finest}"
             );
         }
