@@ -99,6 +99,17 @@ impl FilmProfile {
         h.max(MIN_FILM_M)
     }
 
+    /// Where the gap is least on [lo, hi]: the vertex of a valley inside it, else the
+    /// lower end.
+    fn lowest_s(&self, length_m: f64, lo: f64, hi: f64) -> f64 {
+        let c = self.curvature_per_m;
+        match (c > 0.0).then(|| -self.slope / c) {
+            Some(v) if v > lo && v < hi => v,
+            _ if self.gap_m(lo, length_m) < self.gap_m(hi, length_m) => lo,
+            _ => hi,
+        }
+    }
+
     /// The film's extent along s, or `None` where the piece lies wholly in drained water:
     /// the wetted stretch (gap at most `drained_above_m`) around the piece's lowest point,
     /// within the limb's ends and short of the crest of an arch beyond the piece (past it
@@ -116,15 +127,7 @@ impl FilmProfile {
                 lo = lo.max(crest);
             }
         }
-        // The lowest point of the piece itself: an end, or the vertex of a valley.
-        let vertex = -self.slope / self.curvature_per_m;
-        let lowest = if c2 > 0.0 && vertex.abs() < half {
-            vertex
-        } else if self.gap_m(-half, length_m) < self.gap_m(half, length_m) {
-            -half
-        } else {
-            half
-        };
+        let lowest = self.lowest_s(length_m, -half, half);
         if self.gap_m(lowest, length_m) > self.drained_above_m {
             return None;
         }
@@ -169,12 +172,7 @@ const MIN_CELLS: f64 = 40.0;
 /// Node positions over [lo, hi], graded toward where the gap is least.
 fn film_grid(profile: &FilmProfile, length_m: f64, width_m: f64, lo: f64, hi: f64) -> Vec<f64> {
     let c = profile.curvature_per_m;
-    let vertex = (c > 0.0).then(|| -profile.slope / c);
-    let s0 = match vertex {
-        Some(v) if v > lo && v < hi => v,
-        _ if profile.gap_m(lo, length_m) < profile.gap_m(hi, length_m) => lo,
-        _ => hi,
-    };
+    let s0 = profile.lowest_s(length_m, lo, hi);
     let h0 = profile.gap_m(s0, length_m);
     let rise = (profile.slope + c * s0).abs() + (c.abs() * h0).sqrt();
     let widest = ((hi - lo) / MIN_CELLS).min(0.125 * width_m);
