@@ -5,7 +5,7 @@
 //! Eliminating leaves first (children before parents) gives a block LDLᵀ with no fill-in:
 //! cost linear in the number of bodies for chains (strips) and hub trees (walkers) alike.
 
-use nalgebra::{Matrix6, Vector6};
+use nalgebra::{Matrix, Matrix6, RawStorageMut, U1, U6, Vector6};
 
 /// Block-tree matrix: `diag[i]` = H[i][i]; `coupling[i]` = H[i][parent(i)] for non-roots.
 #[derive(Debug, Clone)]
@@ -90,14 +90,12 @@ impl BlockTree {
             let l =
                 cholesky_in_place(&mut self.factor[i]).ok_or(NotPositiveDefinite { node: i })?;
             if let Some(p) = self.parent[i] {
-                let mut y = self.coupling[i];
+                let y = &mut self.reduced[i];
+                *y = self.coupling[i];
                 for k in 0..6 {
-                    let mut c: Vector6<f64> = y.column(k).into_owned();
-                    forward_substitute(&l, &mut c);
-                    y.set_column(k, &c);
+                    forward_substitute(&l, &mut y.column_mut(k));
                 }
-                self.factor[p] -= y.tr_mul(&y);
-                self.reduced[i] = y;
+                subtract_lower_gram(&mut self.factor[p], y);
             }
         }
         Ok(())
@@ -151,14 +149,29 @@ fn cholesky_in_place(a: &mut Matrix6<f64>) -> Option<Matrix6<f64>> {
     Some(*a)
 }
 
-/// Solve L y = b in place (L lower triangular).
-fn forward_substitute(l: &Matrix6<f64>, b: &mut Vector6<f64>) {
+/// Solve L y = b in place (L lower triangular); `b` a vector or a column of a block.
+fn forward_substitute<S: RawStorageMut<f64, U6>>(l: &Matrix6<f64>, b: &mut Matrix<f64, U6, U1, S>) {
     for i in 0..6 {
         let mut s = b[i];
         for k in 0..i {
             s -= l[(i, k)] * b[k];
         }
         b[i] = s / l[(i, i)];
+    }
+}
+
+/// a −= YᵀY on and below the diagonal only: [`cholesky_in_place`] reads no more of a
+/// pivot block. Each entry is the dot product of two columns of Y summed from the first
+/// row, as nalgebra's `tr_mul` sums it.
+fn subtract_lower_gram(a: &mut Matrix6<f64>, y: &Matrix6<f64>) {
+    for j in 0..6 {
+        for i in j..6 {
+            let mut dot = 0.0;
+            for k in 0..6 {
+                dot += y[(k, i)] * y[(k, j)];
+            }
+            a[(i, j)] -= dot;
+        }
     }
 }
 
