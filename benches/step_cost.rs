@@ -98,17 +98,11 @@ fn mechanics(c: &mut Criterion) {
     // The stability suite's 4800 mW/cm² curl: its pieces first touch each other at ≈ 3.9
     // s at 15 to 60 segments, and every step of the timed window (8–9 s) solves
     // piece–piece contacts (the conjugate-gradient path).
-    let curl = include_str!("../launch_configs/strip_lit.yaml")
-        .replace("intensity_mw_per_cm2: 96", "intensity_mw_per_cm2: 4800")
-        .replace("preset: sp1", "preset: sp1\n  swelling_time_s: 10")
-        .replace(
-            "chemistry_dt_s: 0.5",
-            "chemistry_dt_s: 0.5\n  max_newton_iterations: 200",
-        );
+    let curl = include_str!("../launch_configs/strip_curl_bright.yaml");
     steps(
         c,
         "step/strip_curled_onto_itself",
-        &curl,
+        curl,
         &[15, 30, 60],
         800,
         // 1 s at 10 ms.

@@ -114,6 +114,7 @@ fn every_shipped_scene_runs_with_the_submodels_it_needs() {
     let expected = [
         ("cantilever_elastica", false, true, false, false),
         ("strip_lit", true, false, false, false),
+        ("strip_curl_bright", true, false, false, false),
         ("walker_shape_lit", true, true, false, false),
         ("walker_floor_lit", true, true, true, true),
         ("walker_floor_dark", false, true, true, true),

@@ -295,27 +295,17 @@ fn rotation_above_step_out_converges_in_dt() {
 }
 
 /// 4800 mW/cm² from above on the 30 mm sp1 strip with self-contact (shipped
-/// `strip_lit`, τ_sw shortened to 10 s so the curl forms within the run — 10 s of sim
-/// time instead of minutes): the bleaching front curls the strip until its ends touch.
+/// `strip_curl_bright`: `strip_lit` with τ_sw shortened to 10 s so the curl forms within
+/// the run — 10 s of sim time instead of minutes): the bleaching front curls the strip
+/// until its ends touch.
 /// Passes on **finite** and on momentum: nothing outside acts on the strip (no gravity, no
 /// fluid), so its centroid must stay put while it rolls up against itself. Before the
 /// exact piece–piece contact coupling in Newton this case stalled (half the steps
 /// unconverged) and the strip flew off at 40 mm/s. With up to 100 contact points
-/// switching between stick and slip, the hardest steps need up to 89 Newton iterations:
-/// the case allows 200 (the default cap of 50 leaves 4 of 1000 steps short of 1e-9).
+/// switching between stick and slip, the hardest steps take 21 Newton iterations.
 #[test]
 fn bright_light_curls_a_strip_into_a_closed_shape() {
-    let scene = shipped_scene(
-        "strip_lit",
-        &[
-            ("intensity_mw_per_cm2: 96", "intensity_mw_per_cm2: 4800"),
-            ("preset: sp1", "preset: sp1\n  swelling_time_s: 10"),
-            (
-                "chemistry_dt_s: 0.5",
-                "chemistry_dt_s: 0.5\n  max_newton_iterations: 200",
-            ),
-        ],
-    );
+    let scene = shipped_scene("strip_curl_bright", &[]);
     let mut closest = f64::INFINITY;
     let mut deepest = 0.0_f64;
     let sim = run_converged(&scene, 10.0, |sim| {

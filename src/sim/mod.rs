@@ -704,18 +704,12 @@ mod tests {
     /// model the very contact points, bit for bit, of rapier's `CollisionPipeline`, which
     /// kept every pair of pieces in its narrow phase (both listed by piece and partner;
     /// the old code listed them in rapier's pair order): on the lit walker on its floor and
-    /// on a strip curling into a closed shape against itself (shipped `strip_lit` at 4800
-    /// mW/cm² with τ_sw = 10 s, as in `tests/stability.rs`), at every step, with far fewer
-    /// narrow-phase pairs.
+    /// on a strip curling into a closed shape against itself (shipped `strip_curl_bright`,
+    /// the stability suite's case: `strip_lit` at 4800 mW/cm² with τ_sw = 10 s), at every
+    /// step, with far fewer narrow-phase pairs.
     #[test]
     fn pruned_detection_finds_the_collision_pipelines_points() {
-        let curl = shipped_yaml("strip_lit")
-            .replace("intensity_mw_per_cm2: 96", "intensity_mw_per_cm2: 4800")
-            .replace("preset: sp1", "preset: sp1\n  swelling_time_s: 10")
-            .replace(
-                "chemistry_dt_s: 0.5",
-                "chemistry_dt_s: 0.5\n  max_newton_iterations: 200",
-            );
+        let curl = shipped_yaml("strip_curl_bright");
         // (scene, steps, fewest steps with contact points, whether it has a floor): the
         // walker stands on its floor but for brief hops as it rocks (984 of 1000 steps
         // touch); the strip's ends meet after about 6 s.
