@@ -599,7 +599,7 @@ impl CollisionWorld {
                         piece,
                         config,
                         lengths_m,
-                        seg.thickness_m,
+                        (seg.width_m, seg.thickness_m),
                         &self.chains,
                         (&normal, &surface),
                         self.prediction_m,

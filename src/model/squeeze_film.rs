@@ -8,9 +8,10 @@
 //! A piece stands for a stretch of a limb, so its film is part of the limb's one film
 //! ([`FilmProfile`], [`film_share`]): the gap along the piece's axis s is the limb's own
 //! surface, h(s) = h_c + α s + ½ κ_n (s² − L²/4) (the arc through the joints bulges by
-//! κL²/8 off the chord), continued along the limb past the piece's ends; the width-mean
-//! pressure solves the Reynolds equation along the limb with the flow across the width as
-//! a leak; each piece takes the share that acts on it. So the pieces add up to the limb's
+//! κL²/8 off the chord), continued along the limb past the piece's ends, and across the
+//! width it rises linearly where the face is rolled about its axis (an arm tip as the
+//! walker rocks); the width-mean pressure solves the Reynolds equation along the limb
+//! with the flow across the width as a leak; each piece takes the share that acts on it. So the pieces add up to the limb's
 //! film however finely it is cut. For a rectangle at a uniform gap the exact solution of
 //! ∇²p = 12 μ ḣ/h³ is F = β(W/L) μ L W³ ḣ/h³ (W ≤ L, β(λ) = 1 − (192/π⁵) λ Σ_{n odd}
 //! tanh(nπ/(2λ))/n⁵, 1 for a long strip, 0.4217 for a square); the leak is within
@@ -48,20 +49,24 @@ pub struct FilmProfile {
     pub curvature_per_m: f64,
     /// Length of the limb past the piece's −s and +s ends, m.
     pub reach_m: (f64, f64),
+    /// Half the rise of the gap across the face's width, m: |∂h/∂y| W/2, with ∂h/∂y the
+    /// solid's normal along the piece's width axis (the face rolled about its own axis).
+    pub half_roll_m: f64,
     /// Gap above which the film counts as drained, m.
     pub drained_above_m: f64,
 }
 
 impl FilmProfile {
-    /// The profile under `piece` (at `config`, pieces `lengths_m` long, `thickness_m`
-    /// thick) toward a solid whose surface passes through `surface_m` with outward unit
-    /// `normal`, along the body's `chains`, drained above `drained_above_m`; the limb's
-    /// curvature is read from how its axis turns between the piece's chain neighbours.
+    /// The profile under `piece` (at `config`, pieces `lengths_m` long, its face
+    /// `width_m` wide and `thickness_m` thick) toward a solid whose surface passes through
+    /// `surface_m` with outward unit `normal`, along the body's `chains`, drained above
+    /// `drained_above_m`; the limb's curvature is read from how its axis turns between the
+    /// piece's chain neighbours.
     pub fn of_piece(
         piece: usize,
         config: &Configuration,
         lengths_m: &[f64],
-        thickness_m: f64,
+        (width_m, thickness_m): (f64, f64),
         chains: &Chains,
         (normal, surface_m): (&Vector3<f64>, &Vector3<f64>),
         drained_above_m: f64,
@@ -83,20 +88,40 @@ impl FilmProfile {
             (None, Some(a)) => (piece, a, 0.5 * (lengths_m[piece] + lengths_m[a])),
             (None, None) => (piece, piece, 1.0),
         };
+        let width_axis = config.orientation[piece] * Vector3::y();
         FilmProfile {
             centre_gap_m,
             slope: normal.dot(&axis(piece)),
             curvature_per_m: normal.dot(&(axis(end) - axis(start))) / spacing,
             reach_m: chains.reach_m[piece],
+            half_roll_m: 0.5 * width_m * normal.dot(&width_axis).abs(),
             drained_above_m,
         }
     }
 
-    fn gap_m(&self, s: f64, length_m: f64) -> f64 {
-        let h = self.centre_gap_m
+    /// The gap on the face's centre line, unclamped.
+    fn centre_line_m(&self, s: f64, length_m: f64) -> f64 {
+        self.centre_gap_m
             + self.slope * s
-            + 0.5 * self.curvature_per_m * (s * s - 0.25 * length_m * length_m);
-        h.max(MIN_FILM_M)
+            + 0.5 * self.curvature_per_m * (s * s - 0.25 * length_m * length_m)
+    }
+
+    fn gap_m(&self, s: f64, length_m: f64) -> f64 {
+        self.centre_line_m(s, length_m).max(MIN_FILM_M)
+    }
+
+    /// The gap across the width at s, linear from its low edge to its high edge (each at
+    /// least [`MIN_FILM_M`]), as its mean h̄ and half-spread δ = (h₂ − h₁)/(h₂ + h₁):
+    /// (h̄³(1 + δ²), h̄³/S(δ)), the mean of h³ (the flow along s) and the cube of the
+    /// uniform gap that leaks across the width as it does ([`leak_factor`]).
+    fn across_cubes(&self, s: f64, length_m: f64) -> (f64, f64) {
+        let h = self.centre_line_m(s, length_m);
+        let low = (h - self.half_roll_m).max(MIN_FILM_M);
+        let high = (h + self.half_roll_m).max(MIN_FILM_M);
+        let mean = 0.5 * (low + high);
+        let spread = (high - low) / (high + low);
+        let cube = mean.powi(3);
+        (cube * (1.0 + spread * spread), cube / leak_factor(spread))
     }
 
     /// Where the gap is least on [lo, hi]: the vertex of a valley inside it, else the
@@ -117,6 +142,8 @@ impl FilmProfile {
     /// longer describes).
     fn domain(&self, length_m: f64) -> Option<(f64, f64)> {
         let half = 0.5 * length_m;
+        // The centre line is wet where the face's low edge is.
+        let drained = self.drained_above_m + self.half_roll_m;
         let (mut lo, mut hi) = (-half - self.reach_m.0, half + self.reach_m.1);
         let c2 = 0.5 * self.curvature_per_m;
         if c2 < 0.0 {
@@ -128,15 +155,12 @@ impl FilmProfile {
             }
         }
         let lowest = self.lowest_s(length_m, -half, half);
-        if self.gap_m(lowest, length_m) > self.drained_above_m {
+        if self.gap_m(lowest, length_m) > drained {
             return None;
         }
         // Where h(s) = c₀ + c₁ s + c₂ s² reaches the drained gap on either side.
-        let (c1, c0) = (
-            self.slope,
-            self.centre_gap_m - c2 * half * half - self.drained_above_m,
-        );
-        let crossings: Vec<f64> = if c2.abs() * half * half < 1e-9 * self.drained_above_m {
+        let (c1, c0) = (self.slope, self.centre_gap_m - c2 * half * half - drained);
+        let crossings: Vec<f64> = if c2.abs() * half * half < 1e-9 * drained {
             if c1 != 0.0 {
                 vec![-c0 / c1]
             } else {
@@ -173,7 +197,7 @@ const MIN_CELLS: f64 = 40.0;
 fn film_grid(profile: &FilmProfile, length_m: f64, width_m: f64, lo: f64, hi: f64) -> Vec<f64> {
     let c = profile.curvature_per_m;
     let s0 = profile.lowest_s(length_m, lo, hi);
-    let h0 = profile.gap_m(s0, length_m);
+    let h0 = (profile.gap_m(s0, length_m) - profile.half_roll_m).max(MIN_FILM_M);
     let rise = (profile.slope + c * s0).abs() + (c.abs() * h0).sqrt();
     let widest = ((hi - lo) / MIN_CELLS).min(0.125 * width_m);
     let first = (0.1 * h0 / rise.max(f64::MIN_POSITIVE)).min(widest);
@@ -229,12 +253,29 @@ impl FilmShare {
     }
 }
 
+/// S(δ) = 3(artanh δ − δ)/δ³ = Σₖ 3δ²ᵏ/(2k + 3): how much more a gap rising linearly
+/// across the width from h̄(1 − δ) to h̄(1 + δ) resists the flow out across it than a
+/// uniform h̄. The across-width problem (h³p′)′ = 12 μ ḣ, p = 0 at both edges, has
+/// ∫p dy = −12 μ ḣ (I₂ − I₁²/I₀) with I_k = ∫ y^k h⁻³ dy, which is −μ ḣ W³ S(δ)/h̄³
+/// (1 for δ = 0, the uniform gap's μ W³ ḣ/h³; it grows as ln(1/(1 − δ)) as the low edge
+/// closes). Below δ = 0.01 the series to δ⁶ is exact to rounding (next term < 1e-16).
+fn leak_factor(spread: f64) -> f64 {
+    if spread < 0.01 {
+        let d2 = spread * spread;
+        1.0 + d2 * (0.6 + d2 * (3.0 / 7.0 + d2 / 3.0))
+    } else {
+        3.0 * (spread.atanh() - spread) / spread.powi(3)
+    }
+}
+
 /// The share of the film under a piece `length_m` long (along its axis) and `width_m`
 /// wide whose gap follows `profile`.
 ///
 /// The width-mean pressure p of the film over the whole [`FilmProfile::domain`] solves the
 /// Reynolds equation along the axis with the flow across the width as a leak,
-/// (W h³ p′)′/(12 μ) − h³ p/(μ W) = W ḣ, p = 0 at the domain's ends (the limb's, or
+/// (W h³ p′)′/(12 μ) − h³ p/(μ W) = W ḣ (for a face rolled across its width, the mean
+/// of h³ along and the gap that leaks alike across: [`FilmProfile::across_cubes`]),
+/// p = 0 at the domain's ends (the limb's, or
 /// where the film is drained): a long strip
 /// across (each slice drains sideways as μ W³ ḣ/h³ per length) or along (W ≫ L: the
 /// one-dimensional problem) in its limits, and for a uniform gap
@@ -256,19 +297,19 @@ pub fn film_share(
     };
     let s = film_grid(profile, length_m, width_m, lo, hi);
     let n = s.len();
-    let cube = |x: f64| profile.gap_m(x, length_m).powi(3);
+    let cubes = |x: f64| profile.across_cubes(x, length_m);
     // Per unit ḣ and in units of μ: the flux coefficient W h³/(12 Δ) of each cell face,
     // and for the interior nodes 1..n−1 (p = 0 at both ends) the leak h³/W and the source
-    // W over their control volumes.
+    // W over their control volumes (h³ the cubes of [`FilmProfile::across_cubes`]).
     let face: Vec<f64> = s
         .windows(2)
-        .map(|c| width_m * cube(0.5 * (c[0] + c[1])) / (12.0 * (c[1] - c[0])))
+        .map(|c| width_m * cubes(0.5 * (c[0] + c[1])).0 / (12.0 * (c[1] - c[0])))
         .collect();
     let mut diag = vec![0.0; n];
     let mut rhs = vec![0.0; n];
     for i in 1..n - 1 {
         let volume = 0.5 * (s[i + 1] - s[i - 1]);
-        diag[i] = -(face[i - 1] + face[i]) - cube(s[i]) / width_m * volume;
+        diag[i] = -(face[i - 1] + face[i]) - cubes(s[i]).1 / width_m * volume;
         rhs[i] = width_m * volume;
     }
     let (lower, upper) = (|i: usize| face[i - 1], |i: usize| face[i]);
@@ -350,6 +391,7 @@ mod tests {
             slope,
             curvature_per_m: 0.0,
             reach_m: (0.0, 0.0),
+            half_roll_m: 0.0,
             drained_above_m: f64::INFINITY,
         }
     }
@@ -397,23 +439,72 @@ mod tests {
         }
     }
 
-    /// A face tilted by α with its low edge at h₀ (a wedge, long across): the closed form
-    /// of the one-dimensional Reynolds problem, 12 μ W G(r)/α³ with r = h₁/h₀ the gap
-    /// ratio of its edges and, from I_k = ∫ x^k/h³ dx in h = h₀ + αx,
-    /// G = a₂ − a₁²/a₀, a₀ = ½(1 − r⁻²), a₁ = (1 − r⁻¹) − a₀, a₂ = ln r − 2(1 − r⁻¹) + a₀.
+    /// G(r) of a wedge whose gap rises from h₀ to r h₀: the one-dimensional Reynolds
+    /// problem over it has the film 12 μ W G(r)/α³ per its extent W across (α the slope),
+    /// from I_k = ∫ x^k/h³ dx in h = h₀ + αx: G = a₂ − a₁²/a₀, a₀ = ½(1 − r⁻²),
+    /// a₁ = (1 − r⁻¹) − a₀, a₂ = ln r − 2(1 − r⁻¹) + a₀.
+    fn wedge_g(r: f64) -> f64 {
+        let a0 = 0.5 * (1.0 - r.powi(-2));
+        let a1 = (1.0 - 1.0 / r) - a0;
+        let a2 = r.ln() - 2.0 * (1.0 - 1.0 / r) + a0;
+        a2 - a1 * a1 / a0
+    }
+
+    /// A face tilted by α along its axis with its low edge at h₀ (a wedge, long across):
+    /// the closed form of the one-dimensional Reynolds problem ([`wedge_g`]).
     #[test]
     fn a_tilted_face_is_the_wedge() {
         let (mu, length, width, h0, alpha) = (1e-3, 0.4e-3, 1.0, 1e-6, 0.2);
         let wedge = isolated_face(h0 + 0.5 * alpha * length, alpha);
         let c = film_share(mu, length, width, &wedge).damping_n_s_per_m;
         let r = 1.0 + alpha * length / h0;
-        let a0 = 0.5 * (1.0 - r.powi(-2));
-        let a1 = (1.0 - 1.0 / r) - a0;
-        let a2 = r.ln() - 2.0 * (1.0 - 1.0 / r) + a0;
-        let closed = 12.0 * mu * width * (a2 - a1 * a1 / a0) / alpha.powi(3);
+        let closed = 12.0 * mu * width * wedge_g(r) / alpha.powi(3);
         // Across-width drainage of a 1 m wide face is negligible (its leak is h²/W² ≈
         // 1e-8 of the flux along); the graded grid's error is ≈ 1e-3.
         assert!((c / closed - 1.0).abs() < 2e-3, "{c} vs {closed}");
+    }
+
+    /// A long face rolled about its axis, its gap rising across the width from h₁ to h₂:
+    /// each slice drains sideways as the across-width wedge, 12 μ G(h₂/h₁)/β³ per length
+    /// (β = (h₂ − h₁)/W), which the leak's S(δ) reproduces (the two closed forms agree to
+    /// rounding: one sums I_k in logarithms, the other is 3(artanh δ − δ)/δ³); the film
+    /// of the leaky strip along it, with its ends drained, is that less the ends'
+    /// boundary layers, μ L W³ S/h̄³ (1 − tanh(kL/2)/(kL/2)) with
+    /// k² = 12/(W² S (1 + δ²)).
+    #[test]
+    fn a_rolled_face_drains_as_the_wedge_across() {
+        let (mu, length, width) = (1e-3, 30e-3, 1.5e-3);
+        for (low, high) in [(1e-6, 9e-6), (2e-6, 2.05e-6), (1e-6, 400e-6)] {
+            let mean = 0.5 * (low + high);
+            let spread = (high - low) / (high + low);
+            let slope = (high - low) / width;
+            let per_length = 12.0 * mu * wedge_g(high / low) / slope.powi(3);
+            let leak = mu * width.powi(3) * leak_factor(spread) / mean.powi(3);
+            // log form: cancellation of order ε/δ² relative, ε the rounding (≈ 1e-8 at
+            // δ = 0.012, the middle case).
+            assert!(
+                (per_length / leak - 1.0).abs() < 1e-7,
+                "{per_length} vs {leak}"
+            );
+            let rolled = FilmProfile {
+                half_roll_m: 0.5 * (high - low),
+                ..isolated_face(mean, 0.0)
+            };
+            let c = film_share(mu, length, width, &rolled).damping_n_s_per_m;
+            let k = (12.0 / (width * width * leak_factor(spread) * (1.0 + spread * spread))).sqrt();
+            let half_kl = 0.5 * k * length;
+            let closed = leak * length * (1.0 - half_kl.tanh() / half_kl);
+            // The graded grid's second-order error, ≈ 1e-3 as for the level face.
+            assert!(
+                (c / closed - 1.0).abs() < 2e-3,
+                "{low} to {high}: {c} vs {closed}"
+            );
+        }
+        // Unrolled, the factor is exactly 1; the series and the closed form meet at the
+        // switch to rounding of the closed form there (≈ ε/δ² ≈ 1e-12).
+        assert_eq!(leak_factor(0.0), 1.0);
+        let (below, above) = (leak_factor(0.01 - 1e-12), leak_factor(0.01));
+        assert!((below / above - 1.0).abs() < 1e-11, "{below} vs {above}");
     }
 
     /// The film under a curved limb landing on its tip is the same however finely the limb
@@ -441,6 +532,7 @@ mod tests {
                         slope: -(tip_slope - kappa * u),
                         curvature_per_m: -kappa,
                         reach_m: (limb - (k + 1) as f64 * len, k as f64 * len),
+                        half_roll_m: 0.0,
                         drained_above_m,
                     };
                     film_share(1e-3, len, 1.5e-3, &profile).damping_n_s_per_m
