@@ -333,15 +333,16 @@ fn sp2_walker_lit_from_flat_walks_and_its_legs_bleach_through() {
 /// Thesis fig. 4.4: the SP2 walker loses its walking ability under continued light, so over
 /// the last third of the hour it should make no more progress than the dark walker (below
 /// 1e-3 body lengths per field cycle). **Known gap of the model, ignored in CI** (README,
-/// the thesis section): the hour is bistable. Since session 13's squeeze film the shipped
-/// run (Newton tolerance 1e-9) turns upside down at ≈ 580 s and stops, and this test would
-/// pass; at 1e-10 it stops too, after an interlude; at 1e-11 it walks on upright at ≈ 1.2
-/// mm/s to the end of the hour. Sessions 11–12 walked on at 1e-9, sessions up to 10
-/// stopped: which side a run lands on moves with where Newton stops within its
-/// tolerance, and the thesis's sample stops by flattening upright, not by turning over.
+/// the thesis section): the hour is bistable. Since session 14's rolled-face film the
+/// shipped run (Newton tolerance 1e-9) stays upright and walks on at ≈ 1.25 mm/s to the
+/// end of the hour, and this test fails. In session 13 it turned upside down at ≈ 580 s
+/// and stopped (the test passed), at 1e-10 it stopped too, after an interlude, and at
+/// 1e-11 it walked on upright; sessions 11–12 walked on at 1e-9, sessions up to 10
+/// stopped: which side a run lands on moves with changes far below the gait's own scale,
+/// and the thesis's sample stops by flattening upright, not by turning over.
 /// Run it with `cargo test --release --test walker -- --ignored`.
 #[test]
-#[ignore = "known gap: the SP2 hour is bistable; it stops only by turning over, and not at every Newton tolerance (README, thesis section)"]
+#[ignore = "known gap: the SP2 hour is bistable; as shipped it walks on upright, and it stopped only by turning over (README, thesis section)"]
 fn sp2_walker_loses_its_gait_under_continued_light() {
     let hour = sp2_hour();
     let per_cycle = hour.late_m_per_s.abs() / FIELD_HZ;

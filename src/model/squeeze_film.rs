@@ -111,17 +111,25 @@ impl FilmProfile {
     }
 
     /// The gap across the width at s, linear from its low edge to its high edge (each at
-    /// least [`MIN_FILM_M`]), as its mean h̄ and half-spread δ = (h₂ − h₁)/(h₂ + h₁):
-    /// (h̄³(1 + δ²), h̄³/S(δ)), the mean of h³ (the flow along s) and the cube of the
-    /// uniform gap that leaks across the width as it does ([`leak_factor`]).
-    fn across_cubes(&self, s: f64, length_m: f64) -> (f64, f64) {
+    /// least [`MIN_FILM_M`]), as its mean h̄ and half-spread δ = (h₂ − h₁)/(h₂ + h₁).
+    fn across(&self, s: f64, length_m: f64) -> (f64, f64) {
         let h = self.centre_line_m(s, length_m);
         let low = (h - self.half_roll_m).max(MIN_FILM_M);
         let high = (h + self.half_roll_m).max(MIN_FILM_M);
-        let mean = 0.5 * (low + high);
-        let spread = (high - low) / (high + low);
-        let cube = mean.powi(3);
-        (cube * (1.0 + spread * spread), cube / leak_factor(spread))
+        (0.5 * (low + high), (high - low) / (high + low))
+    }
+
+    /// The mean of h³ across the width at s, h̄³(1 + δ²): what carries the flow along s.
+    fn flow_cube_m3(&self, s: f64, length_m: f64) -> f64 {
+        let (mean, spread) = self.across(s, length_m);
+        mean.powi(3) * (1.0 + spread * spread)
+    }
+
+    /// The cube of the uniform gap that leaks across the width at s as this one does,
+    /// h̄³/S(δ) ([`leak_factor`]).
+    fn leak_cube_m3(&self, s: f64, length_m: f64) -> f64 {
+        let (mean, spread) = self.across(s, length_m);
+        mean.powi(3) / leak_factor(spread)
     }
 
     /// Where the gap is least on [lo, hi]: the vertex of a valley inside it, else the
@@ -274,7 +282,7 @@ fn leak_factor(spread: f64) -> f64 {
 /// The width-mean pressure p of the film over the whole [`FilmProfile::domain`] solves the
 /// Reynolds equation along the axis with the flow across the width as a leak,
 /// (W h³ p′)′/(12 μ) − h³ p/(μ W) = W ḣ (for a face rolled across its width, the mean
-/// of h³ along and the gap that leaks alike across: [`FilmProfile::across_cubes`]),
+/// of h³ along and the gap that leaks alike across),
 /// p = 0 at the domain's ends (the limb's, or
 /// where the film is drained): a long strip
 /// across (each slice drains sideways as μ W³ ḣ/h³ per length) or along (W ≫ L: the
@@ -297,19 +305,21 @@ pub fn film_share(
     };
     let s = film_grid(profile, length_m, width_m, lo, hi);
     let n = s.len();
-    let cubes = |x: f64| profile.across_cubes(x, length_m);
     // Per unit ḣ and in units of μ: the flux coefficient W h³/(12 Δ) of each cell face,
     // and for the interior nodes 1..n−1 (p = 0 at both ends) the leak h³/W and the source
-    // W over their control volumes (h³ the cubes of [`FilmProfile::across_cubes`]).
+    // W over their control volumes (h³ the flow and leak cubes of a rolled face).
     let face: Vec<f64> = s
         .windows(2)
-        .map(|c| width_m * cubes(0.5 * (c[0] + c[1])).0 / (12.0 * (c[1] - c[0])))
+        .map(|c| {
+            width_m * profile.flow_cube_m3(0.5 * (c[0] + c[1]), length_m) / (12.0 * (c[1] - c[0]))
+        })
         .collect();
     let mut diag = vec![0.0; n];
     let mut rhs = vec![0.0; n];
     for i in 1..n - 1 {
         let volume = 0.5 * (s[i + 1] - s[i - 1]);
-        diag[i] = -(face[i - 1] + face[i]) - cubes(s[i]).1 / width_m * volume;
+        diag[i] =
+            -(face[i - 1] + face[i]) - profile.leak_cube_m3(s[i], length_m) / width_m * volume;
         rhs[i] = width_m * volume;
     }
     let (lower, upper) = (|i: usize| face[i - 1], |i: usize| face[i]);
