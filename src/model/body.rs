@@ -460,9 +460,9 @@ fn flexible_segment(
 }
 
 /// The limbs (or strips) of a body as chains of flexible pieces: for every piece, the
-/// piece jointed to its −x end and the one jointed to its +x end (`None` at a chain's
-/// ends, beside the rigid hub, which ends its limbs, and past a piece with several
-/// children at its tip), and how much of its chain lies past each end.
+/// piece before it in its [`Limb`] (toward its −x end) and the one after it (`None` at a
+/// limb's ends: the rigid hub, in no limb, ends every limb), and how much of its limb lies
+/// past each end.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Chains {
     /// (−x neighbour, +x neighbour) of every piece.
@@ -472,29 +472,18 @@ pub struct Chains {
 }
 
 impl Chains {
-    /// The chains of `body`, their reach at `lengths_m`.
+    /// The chains of `body`'s limbs, their reach at `lengths_m`.
     pub fn of(body: &Body, lengths_m: &[f64]) -> Self {
-        let n = body.segments.len();
-        let mut neighbours = vec![(None, None); n];
-        let mut children = vec![0usize; n];
-        for j in &body.joints {
-            if let Attachment::SegmentTip(p) = j.parent {
-                neighbours[j.child].0 = Some(p);
-                neighbours[p].1 = Some(j.child);
-                children[p] += 1;
-            }
-        }
-        for i in 0..n {
-            if children[i] > 1 {
-                neighbours[i].1 = None;
-            }
-            if neighbours[i].0.is_some_and(|p| children[p] > 1) {
-                neighbours[i].0 = None;
+        let mut neighbours = vec![(None, None); body.segments.len()];
+        for limb in &body.limbs {
+            for pair in limb.segments.windows(2) {
+                neighbours[pair[1]].0 = Some(pair[0]);
+                neighbours[pair[0]].1 = Some(pair[1]);
             }
         }
         let mut chains = Chains {
             neighbours,
-            reach_m: vec![(0.0, 0.0); n],
+            reach_m: vec![(0.0, 0.0); body.segments.len()],
         };
         chains.update_reach(lengths_m);
         chains

@@ -110,12 +110,16 @@ impl FilmProfile {
         self.centre_line_m(s, length_m).max(MIN_FILM_M)
     }
 
+    /// The gap at the face's low edge across the width at s, at least [`MIN_FILM_M`].
+    fn low_edge_m(&self, s: f64, length_m: f64) -> f64 {
+        (self.centre_line_m(s, length_m) - self.half_roll_m).max(MIN_FILM_M)
+    }
+
     /// The gap across the width at s, linear from its low edge to its high edge (each at
     /// least [`MIN_FILM_M`]), as its mean h̄ and half-spread δ = (h₂ − h₁)/(h₂ + h₁).
     fn across(&self, s: f64, length_m: f64) -> (f64, f64) {
-        let h = self.centre_line_m(s, length_m);
-        let low = (h - self.half_roll_m).max(MIN_FILM_M);
-        let high = (h + self.half_roll_m).max(MIN_FILM_M);
+        let low = self.low_edge_m(s, length_m);
+        let high = (self.centre_line_m(s, length_m) + self.half_roll_m).max(MIN_FILM_M);
         (0.5 * (low + high), (high - low) / (high + low))
     }
 
@@ -205,7 +209,7 @@ const MIN_CELLS: f64 = 40.0;
 fn film_grid(profile: &FilmProfile, length_m: f64, width_m: f64, lo: f64, hi: f64) -> Vec<f64> {
     let c = profile.curvature_per_m;
     let s0 = profile.lowest_s(length_m, lo, hi);
-    let h0 = (profile.gap_m(s0, length_m) - profile.half_roll_m).max(MIN_FILM_M);
+    let h0 = profile.low_edge_m(s0, length_m);
     let rise = (profile.slope + c * s0).abs() + (c.abs() * h0).sqrt();
     let widest = ((hi - lo) / MIN_CELLS).min(0.125 * width_m);
     let first = (0.1 * h0 / rise.max(f64::MIN_POSITIVE)).min(widest);
@@ -490,8 +494,8 @@ mod tests {
             let slope = (high - low) / width;
             let per_length = 12.0 * mu * wedge_g(high / low) / slope.powi(3);
             let leak = mu * width.powi(3) * leak_factor(spread) / mean.powi(3);
-            // log form: cancellation of order ε/δ² relative, ε the rounding (≈ 1e-8 at
-            // δ = 0.012, the middle case).
+            // The log form loses ≈ ε/(r − 1)³ of itself to cancellation (ε the rounding,
+            // r = h₂/h₁): 2e-11 in the middle case (r = 1.025), 1e-7 at r − 1 ≈ 1.3e-3.
             assert!(
                 (per_length / leak - 1.0).abs() < 1e-7,
                 "{per_length} vs {leak}"
