@@ -1,14 +1,11 @@
 # The transient SP2 walker of thesis §4.6 (fig. 4.4 B–D): starts flat and dark, lit from
 # below at 23.5 mW/cm² from t = 0, 60 minutes of sim time. The sheet bends; the water its
 # lit bottom face gives off as it de-swells opens the squeeze film under it, so it rises
-# off the floor at ≈ 85 s and walks (0.67 mm/s over 0–5 min, 1.04 over 5–15). Its legs
-# bleach (rest curvature ≈ 450 → 107 1/m) but its arms, with the wires across them, stay
-# bent (≈ 890 1/m at 60 min) and it walks on without turning over, tilted, to the end of
-# the hour (1.0–1.24 mm/s over 15–60 min; `cargo run --release --example thesis_table`).
-# The thesis's sample loses
-# its walking ability: a known gap of the model (README, thesis section). Until
-# session 10 this run turned upside down and stopped by ≈ 40 min; which of the two a run
-# does moves with where Newton stops within its tolerance.
+# off the floor and walks. The SP2 gel bleaches through (its quantum yield is calibrated so
+# that the cross, lit level, flattens within the 900 s of fig. 4.4 B–C), so the walker
+# flattens, settles on the floor and stops within about ten minutes, and stays stopped
+# (`cargo test --release --test walker -- sp2`; speeds in the README's thesis table,
+# `cargo run --release --example thesis_table`).
 name: transient SP2 walker
 description: "SP2 cross walker in water under 23.5 mW/cm^2 from below: bends, walks, flattens"
 duration_s: 3600
@@ -36,7 +33,5 @@ environment:
   floor: {friction: 5}
   medium: {kind: water}
 solver:
-  # Half the SP1 walkers' 5 ms, for arms that curl to ≈ 1400 1/m. The hour is bistable
-  # at 5 and at 2.5 ms alike (README, thesis section).
-  dt_s: 0.0025
+  dt_s: 0.005
   chemistry_dt_s: 0.5

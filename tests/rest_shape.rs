@@ -9,7 +9,7 @@ use gelsim::model::integrator::{
     BodyState, Configuration, Dynamics, Loads, Mechanics, NewtonSettings, Scheme, Stepper,
 };
 use gelsim::model::material::Material;
-use gelsim::scene::Scene;
+use gelsim::scene::{Environment, FieldSpec, Scene};
 use gelsim::sim::Simulation;
 use nalgebra::Vector3;
 
@@ -217,4 +217,41 @@ fn nanowires_along_the_legs_make_them_span_wider_than_the_arms() {
     // term would curl both alike (ratio 1 up to the limbs' own light).
     assert!(arm > 2.0 * leg && leg > 0.0, "leg {leg}, arm {arm}");
     assert!(o.leg_span_m > arm_span);
+}
+
+/// The calibration of the SP2 gel (`Material::sp2`, its quantum yield): thesis fig. 4.4
+/// B–C show the SP2 cross bend and then flatten under constant 23.5 mW/cm² within the
+/// figure's 900 s, where the SP1 cross holds its bend. Here the cross of the transient
+/// walker alone, level: no gravity, floor, water or field, lit from below as in its
+/// scene, at 50 ms steps (the free cross only follows its rest shape).
+#[test]
+fn the_sp2_cross_lit_level_bends_then_flattens_within_900_s() {
+    let mut scene = common::shipped_scene("walker_sp2_transient", &[]);
+    scene.field = FieldSpec::default();
+    scene.environment = Environment {
+        gravity_m_per_s2: [0.0; 3],
+        ..Environment::default()
+    };
+    scene.solver.dt_s = 0.05;
+    let mut sim = Simulation::from_scene(&scene).unwrap();
+    let mut peaks = common::limb_bends(&sim);
+    sim.run_until(900.0, |sim| {
+        for (peak, bend) in peaks.iter_mut().zip(common::limb_bends(sim)) {
+            *peak = peak.max(bend);
+        }
+    })
+    .unwrap();
+    let names: Vec<String> = sim.observe().limbs.iter().map(|l| l.name.clone()).collect();
+    for ((name, peak), end) in names.iter().zip(&peaks).zip(common::limb_bends(&sim)) {
+        println!("{name}: bend peaks at {peak:.0} 1/m, {end:.1} 1/m at 900 s");
+        // Bent at least as much as the legs the lit SP1 walker walks on (≈ 85 1/m).
+        assert!(*peak > 85.0, "{name} bends only to {peak} 1/m");
+        // Flat at 900 s, read from the figure's snapshots as a tenth of the peak bend.
+        // Once the sheet has bleached through, the bend relaxes at τ_sw = 300 s, so a
+        // peak at t_p leaves at least e^{−(900 s − t_p)/τ_sw}: 8 % for a peak at 150 s.
+        assert!(
+            end < 0.1 * peak,
+            "{name}: {end} 1/m at 900 s, peak {peak} 1/m"
+        );
+    }
 }

@@ -332,8 +332,10 @@ fn bright_light_curls_a_strip_into_a_closed_shape() {
 }
 
 /// A strip that curls shut at steps too long for Newton: the SP2 gel of the chapter-4
-/// transient walker on the shipped `strip_lit` sheet (no wires, 10 pieces, in air without
-/// gravity) under its walker's 23.5 mW/cm², at 25 ms steps. Its ends meet after ≈ 2
+/// transient walker as calibrated until session 15 (Ψ = 0.2, which bleaches through more
+/// slowly and curls the sheet tighter than the shipped Ψ = 0.8; with that one no step of
+/// this case is hard) on the shipped `strip_lit` sheet (no wires, 10 pieces, in air
+/// without gravity) under its walker's 23.5 mW/cm², at 25 ms steps. Its ends meet after ≈ 2
 /// minutes; taken whole, 6 of its 12000 steps do not converge and it then drifts off
 /// (0.28 mm by 300 s; at 50 ms it flew off at ≈ 1 m/s). Passes on **finite** and on
 /// momentum, every step converged: the steps Newton cannot converge whole are taken again
@@ -343,7 +345,7 @@ fn a_strip_curling_shut_at_long_steps_takes_its_hard_steps_in_parts() {
     let scene = shipped_scene(
         "strip_lit",
         &[
-            ("preset: sp1", "preset: sp2"),
+            ("preset: sp1", "preset: sp2\n  quantum_yield: 0.2"),
             ("intensity_mw_per_cm2: 96", "intensity_mw_per_cm2: 23.5"),
             ("dt_s: 0.01", "dt_s: 0.025"),
             ("segments: 30", "segments: 10"),

@@ -270,81 +270,71 @@ struct Sp2Hour {
     late_m_per_s: f64,
     /// Start of that last third, s.
     late_from_s: f64,
-    /// Largest leg rest curvature over the hour, 1/m.
-    peak_curvature_per_m: f64,
-    /// Leg rest curvature at the end, 1/m.
-    late_curvature_per_m: f64,
+    /// Each limb's name, its largest bend over the hour and its bend at the end (mean
+    /// curvature, the tangent's turning over the arc length), 1/m.
+    bends: Vec<(String, f64, f64)>,
 }
 
 fn sp2_hour() -> Sp2Hour {
     let shipped = scene("walker_sp2_transient", &[]);
     let hour = shipped.duration_s;
     let mut sim = Simulation::from_scene(&shipped).unwrap();
-    let (mut peak_curvature, mut x_at) = (0.0_f64, Vec::new());
+    let mut peaks = common::limb_bends(&sim);
+    let mut x_at = Vec::new();
     let marks = [900.0, 2.0 * hour / 3.0, hour];
     for mark in marks {
         sim.run_until(mark, |sim| {
-            peak_curvature = peak_curvature.max(sim.rest_shapes()[1].curvature_per_m.abs());
+            for (peak, bend) in peaks.iter_mut().zip(common::limb_bends(sim)) {
+                *peak = peak.max(bend);
+            }
         })
         .unwrap();
         x_at.push(sim.observe().centroid_m[0]);
     }
+    let names = sim.observe().limbs.into_iter().map(|l| l.name);
     let hour = Sp2Hour {
         walking_m_per_s: x_at[0] / marks[0],
         late_m_per_s: (x_at[2] - x_at[1]) / (marks[2] - marks[1]),
         late_from_s: marks[1],
-        peak_curvature_per_m: peak_curvature,
-        late_curvature_per_m: sim.rest_shapes()[1].curvature_per_m.abs(),
+        bends: names
+            .zip(peaks)
+            .zip(common::limb_bends(&sim))
+            .map(|((name, peak), end)| (name, peak, end))
+            .collect(),
     };
     eprintln!(
-        "SP2 lit from flat: {:.3} mm/s over 0–900 s, {:.4} mm/s over {:.0}–3600 s; leg rest \
-         curvature peaks at {:.0} 1/m, {:.0} 1/m at 3600 s",
+        "SP2 lit from flat: {:.3} mm/s over 0–900 s, {:.4} mm/s over {:.0}–3600 s",
         1e3 * hour.walking_m_per_s,
         1e3 * hour.late_m_per_s,
         hour.late_from_s,
-        hour.peak_curvature_per_m,
-        hour.late_curvature_per_m,
     );
+    for (name, peak, end) in &hour.bends {
+        eprintln!("  {name}: bend peaks at {peak:.0} 1/m, {end:.1} 1/m at 3600 s");
+    }
     hour
 }
 
-/// The SP2 walker bends, rises off the floor (the water its lit bottom face gives off
-/// opens the squeeze film under it), walks over its first 15 minutes (fig. 4.4D), and its
-/// legs bleach through under continued light: their rest curvature peaks and falls. The
-/// speeds are printed for the README.
+/// Thesis fig. 4.4 B–D: the SP2 walker bends, walks, then loses its walking ability under
+/// continued light as it flattens. Lit from flat on the floor, it rises off it (the water
+/// its lit bottom face gives off opens the squeeze film under it), walks over its first
+/// 15 minutes, and bleaches through (its gel calibrated on the level cross,
+/// `tests/rest_shape.rs`); flat again, it is held like the dark walker. The speeds and
+/// bends are printed for the README.
 #[test]
-fn sp2_walker_lit_from_flat_walks_and_its_legs_bleach_through() {
+fn sp2_walker_walks_then_loses_its_gait_under_continued_light() {
     let hour = sp2_hour();
-    // The legs bleach through: the bend that made the gait is mostly gone.
-    assert!(
-        hour.late_curvature_per_m < 0.25 * hour.peak_curvature_per_m,
-        "legs flatten: {} vs {}",
-        hour.late_curvature_per_m,
-        hour.peak_curvature_per_m
-    );
     // It walks (at least the 0.5 mm in 20 s the lit SP1 test asks for).
     assert!(
         hour.walking_m_per_s * 20.0 > 0.5e-3,
         "walks: {} m/s",
         hour.walking_m_per_s
     );
-}
-
-/// Thesis fig. 4.4: the SP2 walker loses its walking ability under continued light, so over
-/// the last third of the hour it should make no more progress than the dark walker (below
-/// 1e-3 body lengths per field cycle). **Known gap of the model, ignored in CI** (README,
-/// the thesis section): the hour is bistable. Since session 14's rolled-face film the
-/// shipped run (Newton tolerance 1e-9) stays upright and walks on at ≈ 1.25 mm/s to the
-/// end of the hour, and this test fails. In session 13 it turned upside down at ≈ 580 s
-/// and stopped (the test passed), at 1e-10 it stopped too, after an interlude, and at
-/// 1e-11 it walked on upright; sessions 11–12 walked on at 1e-9, sessions up to 10
-/// stopped: which side a run lands on moves with changes far below the gait's own scale,
-/// and the thesis's sample stops by flattening upright, not by turning over.
-/// Run it with `cargo test --release --test walker -- --ignored`.
-#[test]
-#[ignore = "known gap: the SP2 hour is bistable; as shipped it walks on upright, and it stopped only by turning over (README, thesis section)"]
-fn sp2_walker_loses_its_gait_under_continued_light() {
-    let hour = sp2_hour();
+    // Every limb bleaches through: the bend that made the gait is mostly gone.
+    for (name, peak, end) in &hour.bends {
+        assert!(*end < 0.25 * peak, "{name} stays bent: {end} of {peak} 1/m");
+    }
+    // Over the last third of the hour it makes no more progress than the dark walker
+    // (below 1e-3 body lengths per field cycle).
     let per_cycle = hour.late_m_per_s.abs() / FIELD_HZ;
     assert!(
         per_cycle < 1e-3 * BODY_LENGTH_M,

@@ -119,10 +119,16 @@ impl Material {
     pub fn sp2() -> Self {
         Material {
             name: "sp2".into(),
-            source: "sp1 with faster photoisomerization (ch. 4.6): Ψ and k_D calibrated so \
-                     that 23.5 mW/cm² bleaches through 0.5 mm within ≈ 600 s (a₀ ≈ 80)"
+            source: "sp1 with faster photoisomerization (ch. 4.6). Ψ calibrated so that the \
+                     SP2 cross lit level from below at 23.5 mW/cm² bends and then flattens \
+                     within the 900 s of fig. 4.4 B–C (each limb below a tenth of its peak \
+                     bend at 900 s, tests/rest_shape.rs); k_D and τ_sw are estimates. There \
+                     a₀ = Ψε'Φ/k_D ≈ 320: the steady bleached depth a₀ℓ ≈ 2.3 mm is 4.6× \
+                     the sheet, so a limb lit at 0.22 of the lamp or more still bleaches \
+                     through (at Ψ = 0.2, a₀ ≈ 80, it was 1.16×: a limb tilted 30° from the \
+                     light kept its gradient and its bend)"
                 .into(),
-            quantum_yield: 0.2,
+            quantum_yield: 0.8,
             dark_rate_per_s: 0.002,
             swelling_time_s: 300.0,
             ..Material::sp1()

@@ -682,11 +682,13 @@ mod tests {
     #[test]
     fn the_lit_face_pours_its_water_into_the_film_it_lies_on() {
         let mut sim = shipped("walker_sp2_transient");
-        sim.run_until(30.0, |_| {}).unwrap();
+        sim.run_until(10.0, |_| {}).unwrap();
         let rates = sim.chemistry.as_ref().unwrap().water_rate_m_per_s();
         for (i, rate) in rates.iter().enumerate() {
             assert!(rate.bottom > 0.0, "piece {i} gives no water: {rate:?}");
-            // e^{-69/2} of the light reaches the mid-plane: the top half does not bleach.
+            // The bleached layer is at most ΨΦt/c_ref ≈ 47 µm deep by 10 s (every photon
+            // absorbed, none recovered), so at most e^{−(250 − 47)/7.2} ≈ e^{−28} of the
+            // light reaches the mid-plane: the top half does not bleach.
             assert!(rate.top.abs() < 1e-9 * rate.bottom, "piece {i}: {rate:?}");
         }
         let under_hub: Vec<_> = sim
@@ -694,7 +696,7 @@ mod tests {
             .iter()
             .filter(|c| c.piece == 0 && c.partner_piece().is_none())
             .collect();
-        assert!(!under_hub.is_empty(), "the hub lies on the floor at 30 s");
+        assert!(!under_hub.is_empty(), "the hub lies on the floor at 10 s");
         for c in under_hub {
             assert_eq!(c.film_inflow_m_per_s, rates[0].bottom);
         }

@@ -260,3 +260,13 @@ pub fn shipped_scene(name: &str, edits: &[(&str, &str)]) -> Scene {
     }
     Scene::from_yaml_str(&text).unwrap()
 }
+
+/// Each limb's bend, its mean curvature (the tangent's turning over the arc length, taken
+/// positive), 1/m.
+pub fn limb_bends(sim: &gelsim::sim::Simulation) -> Vec<f64> {
+    sim.observe()
+        .limbs
+        .iter()
+        .map(|l| l.bend_curvature_per_m.abs())
+        .collect()
+}
