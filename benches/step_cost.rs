@@ -92,8 +92,8 @@ fn mechanics(c: &mut Criterion) {
         include_str!("../launch_configs/walker_floor_lit.yaml"),
         &[3, 6, 12, 24],
         200,
-        // One 0.7 Hz gait cycle at 5 ms.
-        286,
+        // One 0.7 Hz gait cycle at 4 ms.
+        357,
     );
     // The stability suite's 4800 mW/cm² curl: its pieces first touch each other at ≈ 3.9
     // s at 15 to 60 segments, and every step of the timed window (8–9 s) solves

@@ -25,5 +25,5 @@ environment:
   floor: {friction: 5}
   medium: {kind: water}
 solver:
-  dt_s: 0.005
+  dt_s: 0.004
   chemistry_dt_s: 0.5

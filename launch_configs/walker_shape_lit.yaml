@@ -27,5 +27,5 @@ field:
 environment:
   gravity_m_per_s2: [0, 0, 0]
 solver:
-  dt_s: 0.005
+  dt_s: 0.004
   chemistry_dt_s: 0.5

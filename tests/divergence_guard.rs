@@ -54,7 +54,7 @@ fn the_simulation_stops_at_the_first_non_finite_quantity() {
     assert!(quantity.contains("Newton residual"), "{err}");
     let text = err.to_string();
     assert!(
-        text.starts_with("diverged at step 1 (t = 0.005 s)"),
+        text.starts_with("diverged at step 1 (t = 0.004 s)"),
         "{text}"
     );
     // The state kept is the last finite iterate: what an adapter may still observe.
@@ -98,7 +98,7 @@ fn a_diverged_recorded_run_fails_naming_step_and_quantity_and_keeps_a_clean_file
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{stderr}");
     assert!(
-        stderr.contains("error: diverged at step 1 (t = 0.005 s): the Newton residual"),
+        stderr.contains("error: diverged at step 1 (t = 0.004 s): the Newton residual"),
         "{stderr}"
     );
     assert!(!summary.exists(), "no summary of a failed run");

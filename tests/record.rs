@@ -354,7 +354,7 @@ fn a_recorded_walker_run_decodes_on_every_channel_in_both_readers() {
         assert!(active.contains(sub), "{active}");
     }
     let solver: Value = serde_json::from_str(meta["solver"].as_str().unwrap()).unwrap();
-    assert_eq!(solver["dt_s"], 0.005);
+    assert_eq!(solver["dt_s"], 0.004);
     let rosbag2 = m["metadata"]["rosbag2"]["serialized_metadata"]
         .as_str()
         .unwrap();

@@ -230,8 +230,9 @@ fn a_recording_with_accepted_and_rejected_commands_is_reproduced() {
     });
     let report = resim(&tampered, None).unwrap();
     let m = report.mismatch.expect("the commands mattered");
-    // Light is off from step 20 (t = 0.1 s): the chemistry, then the shape, respond.
-    assert!(m.log_time_ns > 100_000_000, "{m}");
+    // Light is off from step 20: the chemistry, then the shape, respond.
+    let light_off_ns = (20.0 * walker_scene().solver.dt_s * 1e9).round() as u64;
+    assert!(m.log_time_ns > light_off_ns, "{m}");
 }
 
 /// Copy `from` to `to` with `edit` applied to every message payload.

@@ -470,29 +470,42 @@ fn two_hundred_segments_per_limb() {
     assert!((1.5..3.0).contains(&order));
 }
 
-/// 20 ms steps (4× the shipped 5 ms) for the lit walker on its floor in water under the
-/// rotating field, 3 s. Passes on **convergence when dt halves** of the leg span at 3 s:
-/// its errors at 20 and 10 ms against 0.625 ms must shrink at order ≥ 0.5, as in
-/// [`assert_converges`] (contact and lagged friction are resolved inside the implicit
-/// step, so the coarse step is still consistent). Measured against a fine run, not as
-/// successive differences: the span at one instant wobbles by ≈ 0.1 µm (1e-5 of it)
-/// with the step below 5 ms, as the landings' ±4 µm spikes of the span shift by a
-/// fraction of a millisecond, so a difference between 10 and 5 ms is at that floor.
+/// 20 ms steps (5× the shipped 4 ms) for the lit walker on its floor in water under the
+/// rotating field, 3 s. Passes on **convergence when dt halves** of the leg span's mean
+/// over the last field cycle before 3 s: its errors at 20 and 10 ms against 0.625 ms must
+/// shrink at order ≥ 0.5, as in [`assert_converges`] (contact and lagged friction are
+/// resolved inside the implicit step, so the coarse step is still consistent). Every run
+/// samples the span at the same instants, every 20 ms. The span at one instant is no
+/// measure here: the landings' ±4 µm spikes shift by fractions of a millisecond with the
+/// step, so at 3 s it was 0.55 and 0.53 µm off at 20 and 10 ms (session 15, with the
+/// film's shear), and a difference between two fine steps sits at a 0.1 µm floor.
 #[test]
 fn twenty_millisecond_steps_converge() {
-    let span_at = |dt: f64| {
+    const SAMPLE_S: f64 = 0.02;
+    let cycle_start_s = 3.0 - 1.0 / 0.7;
+    let mean_span = |dt: f64| {
         let scene = shipped_scene(
             "walker_floor_lit",
-            &[("dt_s: 0.005", &format!("dt_s: {dt}"))],
+            &[("dt_s: 0.004", &format!("dt_s: {dt}"))],
         );
-        run_converged(&scene, 3.0, |_| {}).observe().leg_span_m
+        let (mut sum, mut count) = (0.0, 0.0);
+        run_converged(&scene, 3.0, |sim| {
+            let t = sim.time_s();
+            let on_sample = ((t / SAMPLE_S).round() * SAMPLE_S - t).abs() < 1e-9;
+            if on_sample && t > cycle_start_s {
+                sum += sim.observe().leg_span_m;
+                count += 1.0;
+            }
+        });
+        sum / count
     };
-    let reference = span_at(0.000625);
-    let values = [span_at(0.02), span_at(0.01)];
+    let reference = mean_span(0.000625);
+    let values = [mean_span(0.02), mean_span(0.01)];
     let errors = values.map(|v| (v - reference).abs());
     let order = (errors[0] / errors[1]).log2();
     eprintln!(
-        "20 ms steps: errors at 20 and 10 ms {:.3e}, {:.3e} m against 0.625 ms",
+        "20 ms steps: errors of the last cycle's mean leg span at 20 and 10 ms {:.3e}, {:.3e} m \
+         against 0.625 ms",
         errors[0], errors[1]
     );
     assert_converges("20 ms steps", [values[0], values[1], reference], order);

@@ -118,12 +118,16 @@ fn bdf2_with_varying_steps_is_second_order() {
 
 /// The shipped lit walker's time-step error: its leg-span amplitude and mean velocity
 /// over the second half of its 60 s (the work–precision bench's measures) at the
-/// shipped 5 ms against 0.625 ms, both at the shipped 6 pieces per limb and 40 layers.
+/// shipped 4 ms against 0.5 ms, both at the shipped 6 pieces per limb and 40 layers.
 /// `solver.integrator: auto` takes each step on which the pressing contacts change (≈ 9
 /// landings and lift-offs per second) as dt/4 of backward Euler, then dt/4 and dt/2 of
 /// BDF2. The bound is the 2 % of issue 7's target, for the step's share of the error
-/// alone (measured 1.2 % and 1.6 %). Plain `bdf2`, backward Euler over each whole
-/// landing step, is 6.6 % and 3.4 % off here (README, "Speed against error").
+/// alone. The mean speed does not converge smoothly in the step: against 0.3125 ms it
+/// is 0.1, 0.7, 0.7, 1.7, 2.4 and 0.0 % off at 2.5, 3.5, 4, 4.5, 5 and 5.5 ms (session
+/// 15, `gelsim bench --reference 0.0003125,6,40`), which gait cycle a landing falls in
+/// moving with it; the shipped step left 5 ms for 4 ms when the film's shear moved it
+/// past the bound. Plain `bdf2`, backward Euler over each whole landing step, was 6.6 %
+/// and 3.4 % off at 5 ms (README, "Speed against error").
 #[test]
 fn shipped_walker_time_step_error_is_within_two_percent() {
     let scene = shipped_scene("walker_floor_lit", &[]);
@@ -141,7 +145,7 @@ fn shipped_walker_time_step_error_is_within_two_percent() {
     let amplitude = shipped.leg_span_amplitude_m / fine.leg_span_amplitude_m - 1.0;
     let speed = shipped.mean_velocity_m_per_s[0] / fine.mean_velocity_m_per_s[0] - 1.0;
     println!(
-        "walker at 5 ms against 0.625 ms: leg-span amplitude {:+.2} %, mean velocity {:+.2} %",
+        "walker at 4 ms against 0.5 ms: leg-span amplitude {:+.2} %, mean velocity {:+.2} %",
         100.0 * amplitude,
         100.0 * speed
     );

@@ -270,6 +270,8 @@ struct Sp2Hour {
     late_m_per_s: f64,
     /// Start of that last third, s.
     late_from_s: f64,
+    /// How far the heading ranged over that last third, rad.
+    late_heading_range_rad: f64,
     /// Each limb's name, its largest bend over the hour and its bend at the end (mean
     /// curvature, the tangent's turning over the arc length), 1/m.
     bends: Vec<(String, f64, f64)>,
@@ -282,10 +284,15 @@ fn sp2_hour() -> Sp2Hour {
     let mut peaks = common::limb_bends(&sim);
     let mut x_at = Vec::new();
     let marks = [900.0, 2.0 * hour / 3.0, hour];
+    let mut late_headings = (f64::INFINITY, f64::NEG_INFINITY);
     for mark in marks {
         sim.run_until(mark, |sim| {
             for (peak, bend) in peaks.iter_mut().zip(common::limb_bends(sim)) {
                 *peak = peak.max(bend);
+            }
+            if sim.time_s() > marks[1] {
+                let heading = sim.observe().heading_rad;
+                late_headings = (late_headings.0.min(heading), late_headings.1.max(heading));
             }
         })
         .unwrap();
@@ -296,6 +303,7 @@ fn sp2_hour() -> Sp2Hour {
         walking_m_per_s: x_at[0] / marks[0],
         late_m_per_s: (x_at[2] - x_at[1]) / (marks[2] - marks[1]),
         late_from_s: marks[1],
+        late_heading_range_rad: late_headings.1 - late_headings.0,
         bends: names
             .zip(peaks)
             .zip(common::limb_bends(&sim))
@@ -303,10 +311,12 @@ fn sp2_hour() -> Sp2Hour {
             .collect(),
     };
     eprintln!(
-        "SP2 lit from flat: {:.3} mm/s over 0–900 s, {:.4} mm/s over {:.0}–3600 s",
+        "SP2 lit from flat: {:.3} mm/s over 0–900 s, {:.4} mm/s over {:.0}–3600 s, heading \
+         within {:.2e} rad there",
         1e3 * hour.walking_m_per_s,
         1e3 * hour.late_m_per_s,
         hour.late_from_s,
+        hour.late_heading_range_rad,
     );
     for (name, peak, end) in &hour.bends {
         eprintln!("  {name}: bend peaks at {peak:.0} 1/m, {end:.1} 1/m at 3600 s");
@@ -340,6 +350,15 @@ fn sp2_walker_walks_then_loses_its_gait_under_continued_light() {
         per_cycle < 1e-3 * BODY_LENGTH_M,
         "still walks after {} s: {per_cycle} m per cycle",
         hour.late_from_s
+    );
+    // Nor does it turn in place. The field's in-plane part pulls its wires toward ±x in
+    // turn; the flat cross swings about that by at most m·B/(ζ ω) ≈ 0.1 of its
+    // misalignment (m·B ≈ 5e-9 N·m), with ζ ≈ 1e-8 N·m·s the shear of the few-µm film it
+    // lies on, μ ∫ r² dA/h. On a film that did not shear it swung ±165° every half cycle.
+    assert!(
+        hour.late_heading_range_rad < 1f64.to_radians(),
+        "turns in place: heading ranges over {} rad",
+        hour.late_heading_range_rad
     );
 }
 

@@ -581,6 +581,7 @@ impl CollisionWorld {
                         stiffness_n_per_m,
                         lagged_normal_force_n: 0.0,
                         squeeze_n_s_per_m: 0.0,
+                        film_shear_n_s_per_m: 0.0,
                         film_inflow_m_per_s: 0.0,
                     };
                     let gap = point.gap_m(&config.position_m, &config.orientation);
@@ -608,6 +609,7 @@ impl CollisionWorld {
                     let along: Vec<f64> = out[first..].iter().map(|p| p.local_m.x).collect();
                     for (point, w) in out[first..].iter_mut().zip(share.point_weights(&along)) {
                         point.squeeze_n_s_per_m = w * share.damping_n_s_per_m;
+                        point.film_shear_n_s_per_m = w * share.shear_n_s_per_m;
                     }
                 }
             }

@@ -17,7 +17,7 @@
 //!   (§4.5.1) are approached as v_slip → 0;
 //! - in a liquid, the squeeze film's dissipation ½ c (Δg − q dt)²/dt with c from
 //!   [`super::squeeze_film`] frozen at the step start and q the water the gel faces pour
-//!   into the film ([`super::expelled_water`]).
+//!   into the film ([`super::expelled_water`]), and its shear ½ c_t |u|²/dt of the slip.
 
 use super::expelled_water::PerFace;
 use super::so3::skew;
@@ -87,6 +87,9 @@ pub struct ContactPoint {
     /// Squeeze-film damping of the normal gap rate at this point, N·s/m (0 when dry;
     /// frozen at the step start, [`super::squeeze_film`]).
     pub squeeze_n_s_per_m: f64,
+    /// Shear damping of that film against the slip at this point, N·s/m (0 when dry;
+    /// frozen at the step start, [`super::squeeze_film::FilmShare::shear_n_s_per_m`]).
+    pub film_shear_n_s_per_m: f64,
     /// Water the gel faces on either side pour into that film, m/s (negative while they
     /// take it up, [`super::expelled_water`]): the film resists the gap opening faster or
     /// slower than this, −c (ġ − inflow), not ġ itself.
@@ -262,9 +265,17 @@ impl ContactPoint {
             hess += c * n * n.transpose();
         }
         let bound = self.friction_bound_n();
+        let tangent = Matrix3::identity() - n * n.transpose();
+        let slip = tangent * ((a - a0) - (b - b0));
+        if self.film_shear_n_s_per_m > 0.0 {
+            // Dissipation ½ c_t |u|²/dt of the slip over the step: the film's Couette
+            // shear −c_t u̇, implicit.
+            let c = self.film_shear_n_s_per_m / dt_s;
+            energy += 0.5 * c * slip.norm_squared();
+            force_grad += c * slip;
+            hess += c * tangent;
+        }
         if bound > 0.0 {
-            let tangent = Matrix3::identity() - n * n.transpose();
-            let slip = tangent * ((a - a0) - (b - b0));
             let eps = law.slip_speed_m_per_s * dt_s;
             let s = slip.norm();
             if s <= eps {
@@ -288,7 +299,10 @@ impl ContactPoint {
         };
         // A term can have zero energy and gradient but a Hessian (no slip yet, no opening
         // yet): only a contact with no active term contributes nothing.
-        let active = gap < 0.0 || self.squeeze_n_s_per_m > 0.0 || bound > 0.0;
+        let active = gap < 0.0
+            || self.squeeze_n_s_per_m > 0.0
+            || self.film_shear_n_s_per_m > 0.0
+            || bound > 0.0;
         if !derivatives || !active {
             return term;
         }
@@ -327,6 +341,7 @@ mod tests {
             stiffness_n_per_m: 50.0,
             lagged_normal_force_n: 0.3,
             squeeze_n_s_per_m: 0.02,
+            film_shear_n_s_per_m: 0.005,
             film_inflow_m_per_s: 0.0,
         }
     }
@@ -471,6 +486,7 @@ mod tests {
         let mut c = floor_contact(Vector3::zeros());
         c.lagged_normal_force_n = 0.0;
         c.squeeze_n_s_per_m = 0.0;
+        c.film_shear_n_s_per_m = 0.0;
         let x = vec![Vector3::new(0.1, 0.0, 1e-4)];
         let q = vec![UnitQuaternion::identity()];
         let t = c.evaluate(&law, &x, &q, &x, &q, 0.01, true);

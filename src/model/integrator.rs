@@ -1467,6 +1467,7 @@ mod tests {
             stiffness_n_per_m: 100.0,
             lagged_normal_force_n: 1e-7,
             squeeze_n_s_per_m: 0.0,
+            film_shear_n_s_per_m: 0.0,
             film_inflow_m_per_s: 0.0,
         };
         let kinks = |point: &ContactPoint, config: f64, full: f64| {

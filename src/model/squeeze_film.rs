@@ -20,6 +20,12 @@
 //! dissipation fell by half with every doubling of the pieces (7.9, 4.9, 2.4, 1.1 nJ over
 //! 60 s at 3, 6, 12, 24 per limb), since a tip piece landing edge-on took its chord's
 //! slope, off the limb's by κL/2, and the cuts between pieces drained a flat limb's film.
+//!
+//! A face sliding over the film at v shears it: the Couette traction μ v/h, summed over
+//! the wetted face ([`FilmShare::shear_n_s_per_m`]). Under a few microns of water it is
+//! what resists a piece that floats on its film without touching, (δ/h) times the drag
+//! of open water with δ = √(ν/ω) the boundary layer (≈ 0.5 mm at the walkers' 0.7 Hz).
+//! The shear of the pressure-driven flow (h/2 ∂p/∂s, the squeeze term's) is left out.
 
 use super::body::Chains;
 use super::integrator::Configuration;
@@ -129,6 +135,13 @@ impl FilmProfile {
         mean.powi(3) * (1.0 + spread * spread)
     }
 
+    /// The mean of 1/h across the width at s, (1/h̄)·artanh(δ)/δ
+    /// ([`inverse_gap_factor`]): what the shear of a face sliding over the film takes.
+    fn mean_inverse_gap_per_m(&self, s: f64, length_m: f64) -> f64 {
+        let (mean, spread) = self.across(s, length_m);
+        inverse_gap_factor(spread) / mean
+    }
+
     /// The cube of the uniform gap that leaks across the width at s as this one does,
     /// h̄³/S(δ) ([`leak_factor`]).
     fn leak_cube_m3(&self, s: f64, length_m: f64) -> f64 {
@@ -234,13 +247,17 @@ fn film_grid(profile: &FilmProfile, length_m: f64, width_m: f64, lo: f64, hi: f6
     grid
 }
 
-/// A piece's share of a film: its damping and where along the piece it acts.
+/// A piece's share of a film: its damping, where along the piece it acts, and the
+/// film's resistance to the face sliding over it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FilmShare {
     /// Damping, N·s/m (F = c ḣ for the face approaching as a whole).
     pub damping_n_s_per_m: f64,
     /// Centre of the film's pressure on the piece, along its axis from its centre, m.
     pub centre_m: f64,
+    /// Shear damping, N·s/m: F = c_t v for the face sliding at v over the film, the
+    /// Couette traction μ v/h over the wetted face, c_t = μ ∫∫ dA/h.
+    pub shear_n_s_per_m: f64,
 }
 
 impl FilmShare {
@@ -280,6 +297,19 @@ fn leak_factor(spread: f64) -> f64 {
     }
 }
 
+/// (1/W) ∫ h̄/h dy = artanh(δ)/δ = Σₖ δ²ᵏ/(2k + 1) for a gap rising linearly across the
+/// width from h̄(1 − δ) to h̄(1 + δ): how much more a rolled face's film shears than at
+/// a uniform h̄ (it grows as ½ ln(1/(1 − δ)) as the low edge closes). Below δ = 0.01 the
+/// series to δ⁶ is exact to rounding.
+fn inverse_gap_factor(spread: f64) -> f64 {
+    if spread < 0.01 {
+        let d2 = spread * spread;
+        1.0 + d2 * (1.0 / 3.0 + d2 * (0.2 + d2 / 7.0))
+    } else {
+        spread.atanh() / spread
+    }
+}
+
 /// The share of the film under a piece `length_m` long (along its axis) and `width_m`
 /// wide whose gap follows `profile`.
 ///
@@ -294,7 +324,9 @@ fn leak_factor(spread: f64) -> f64 {
 /// μ L W³ ḣ/h³ (1 − tanh(kL/2)/(kL/2)), k = √12/W, at most 12.3 % above the rectangle's series
 /// (module docs; worst at L/W ≈ 0.46). The piece's damping is
 /// its share −W ∫ p ds over its own extent, so the pieces along a limb add up to the
-/// limb's film however finely it is cut. Solved by finite volumes on [`film_grid`].
+/// limb's film however finely it is cut. Solved by finite volumes on [`film_grid`]; the
+/// shear damping μ W ∫ ⟨1/h⟩ ds by trapezoids on the same nodes over the piece's own
+/// wetted extent.
 pub fn film_share(
     viscosity_pa_s: f64,
     length_m: f64,
@@ -305,6 +337,7 @@ pub fn film_share(
         return FilmShare {
             damping_n_s_per_m: 0.0,
             centre_m: 0.0,
+            shear_n_s_per_m: 0.0,
         };
     };
     let s = film_grid(profile, length_m, width_m, lo, hi);
@@ -337,14 +370,18 @@ pub fn film_share(
     for i in (1..n - 1).rev() {
         p[i] = (rhs[i] - upper(i) * p[i + 1]) / diag[i];
     }
-    // −W ∫ p ds over the piece, trapezoids clipped to [−L/2, L/2].
+    // −W ∫ p ds and W ∫ ⟨1/h⟩ ds over the piece, trapezoids clipped to [−L/2, L/2].
     let (a, b) = (-0.5 * length_m, 0.5 * length_m);
-    let (mut share, mut moment) = (0.0, 0.0);
+    let (mut share, mut moment, mut shear) = (0.0, 0.0, 0.0);
     for i in 0..n - 1 {
         let (x0, x1) = (s[i].max(a), s[i + 1].min(b));
         if x1 <= x0 {
             continue;
         }
+        shear += 0.5
+            * (profile.mean_inverse_gap_per_m(x0, length_m)
+                + profile.mean_inverse_gap_per_m(x1, length_m))
+            * (x1 - x0);
         let at = |x: f64| p[i] + (p[i + 1] - p[i]) * (x - s[i]) / (s[i + 1] - s[i]);
         let p0 = if x0 == s[i] { p[i] } else { at(x0) };
         let p1 = if x1 == s[i + 1] { p[i + 1] } else { at(x1) };
@@ -355,6 +392,7 @@ pub fn film_share(
     FilmShare {
         damping_n_s_per_m: -viscosity_pa_s * width_m * share,
         centre_m: if share != 0.0 { moment / share } else { 0.0 },
+        shear_n_s_per_m: viscosity_pa_s * width_m * shear,
     }
 }
 
@@ -521,6 +559,55 @@ mod tests {
         assert!((below / above - 1.0).abs() < 1e-11, "{below} vs {above}");
     }
 
+    /// A face sliding over its film shears it as Couette flow, μ ∫∫ dA/h: exactly μLW/h at
+    /// a uniform gap, the logarithm of a linear gap across a rolled face or along a
+    /// tilted one, and the same at the roughness once the face touches.
+    #[test]
+    fn a_face_sliding_over_its_film_shears_it_as_couette() {
+        let (mu, length, width) = (1e-3, 0.5e-3, 1.5e-3);
+        let shear = |p: &FilmProfile| film_share(mu, length, width, p).shear_n_s_per_m;
+        for h in [1e-6, 5e-6, 1e-4] {
+            let c = shear(&isolated_face(h, 0.0));
+            // A constant on the grid: trapezoids are exact, the sum rounds.
+            assert!(
+                (c * h / (mu * length * width) - 1.0).abs() < 1e-12,
+                "{h}: {c}"
+            );
+        }
+        assert_eq!(
+            shear(&isolated_face(-1e-6, 0.0)),
+            shear(&isolated_face(MIN_FILM_M, 0.0))
+        );
+        let log_mean = |low: f64, high: f64| (high / low).ln() / (high - low);
+        for (low, high) in [(1e-6, 9e-6), (2e-6, 2.05e-6), (1e-6, 400e-6)] {
+            let rolled = FilmProfile {
+                half_roll_m: 0.5 * (high - low),
+                ..isolated_face(0.5 * (low + high), 0.0)
+            };
+            let closed = mu * length * width * log_mean(low, high);
+            // artanh(δ)/δ against the logarithm: rounding of ln(1 + (r − 1)) ≈ ε/(r − 1),
+            // 1e-14 at r = 1.025.
+            let c = shear(&rolled);
+            assert!(
+                (c / closed - 1.0).abs() < 1e-12,
+                "{low} to {high}: {c} vs {closed}"
+            );
+            let tilted = isolated_face(0.5 * (low + high), (high - low) / length);
+            let closed = mu * width * length * log_mean(low, high);
+            let c = shear(&tilted);
+            // Trapezoids of 1/h on the graded grid: (Δh/h)²/12 per cell, the gap changing
+            // by a tenth over the first cell and by ≈ 0.15 once the cells have grown
+            // (each 1.15× the last): ≈ 2e-3.
+            assert!(
+                (c / closed - 1.0).abs() < 3e-3,
+                "tilted {low} to {high}: {c} vs {closed}"
+            );
+        }
+        assert_eq!(inverse_gap_factor(0.0), 1.0);
+        let (below, above) = (inverse_gap_factor(0.01 - 1e-12), inverse_gap_factor(0.01));
+        assert!((below / above - 1.0).abs() < 1e-11, "{below} vs {above}");
+    }
+
     /// The film under a curved limb landing on its tip is the same however finely the limb
     /// is cut: each piece near the solid takes its share of the limb's one film.
     #[test]
@@ -531,7 +618,7 @@ mod tests {
         // Drained 0.15 mm off the floor (the walker's prediction distance): the film then
         // ends inside some pieces, which must still add up.
         let drained_above_m = 0.15e-3;
-        let film = |n: usize| -> f64 {
+        let film = |n: usize| -> (f64, f64) {
             let len = limb / n as f64;
             (0..n)
                 .map(|k| {
@@ -549,11 +636,22 @@ mod tests {
                         half_roll_m: 0.0,
                         drained_above_m,
                     };
-                    film_share(1e-3, len, 1.5e-3, &profile).damping_n_s_per_m
+                    let share = film_share(1e-3, len, 1.5e-3, &profile);
+                    (share.damping_n_s_per_m, share.shear_n_s_per_m)
                 })
-                .sum()
+                .fold((0.0, 0.0), |(c, t), (dc, dt)| (c + dc, t + dt))
         };
         let (coarse, fine, finest) = (film(3), film(24), film(96));
+        // The shear's trapezoids are cut where the pieces end, inside the film's cells:
+        // second order in those cells, (Δh/h)²/12 ≤ 2e-3 (see the Couette test), 3e-4 here.
+        for (n, (_, c)) in [(3, coarse), (24, fine)] {
+            assert!(
+                (c / finest.1 - 1.0).abs() < 1e-3,
+                "{n} pieces' shear: {c} vs {}",
+                finest.1
+            );
+        }
+        let (coarse, fine, finest) = (coarse.0, fine.0, finest.0);
         // The pieces' shares of one solved film add up to it at any cut: every piece of
         // the wetted stretch solves the same film on the same grid, so the sums differ
         // by the rounding of adding up the shares.
@@ -573,6 +671,7 @@ mod tests {
         let share = FilmShare {
             damping_n_s_per_m: 1.0,
             centre_m: 0.1e-3,
+            shear_n_s_per_m: 0.0,
         };
         assert_eq!(share.point_weights(&[0.2e-3, 0.2e-3]), vec![0.5, 0.5]);
         let ends = share.point_weights(&[-0.2e-3, -0.2e-3, 0.2e-3, 0.2e-3]);
