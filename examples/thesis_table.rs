@@ -163,10 +163,13 @@ const SP2_WINDOWS_S: [(f64, f64); 5] = [
 fn sp2_lit_from_flat() -> (Vec<f64>, Option<f64>) {
     let mut sim = Simulation::from_scene(&scene("walker_sp2_transient", &[])).unwrap();
     let mut flipped_at = None;
+    // Sample times, not the sim's clock, drive the loop: the sim stops within half a step
+    // of each.
+    let mut sampled_to = 0.0;
     let mut run_to = |sim: &mut Simulation, until: f64| {
-        while sim.time_s() + 1e-9 < until {
-            let next = (sim.time_s() + 5.0).min(until);
-            sim.run_until(next, |_| {}).unwrap();
+        while sampled_to < until {
+            sampled_to = (sampled_to + 5.0_f64).min(until);
+            sim.run_until(sampled_to, |_| {}).unwrap();
             let [x, y, z, w] = sim.observe().orientation_xyzw;
             let n = UnitQuaternion::from_quaternion(Quaternion::new(w, x, y, z)) * Vector3::z();
             if n.z < 0.0 && flipped_at.is_none() {
