@@ -83,7 +83,7 @@ fn mechanics(c: &mut Criterion) {
         include_str!("../launch_configs/swimmer_lit.yaml"),
         &[15, 30, 60, 120],
         100,
-        // One 1 Hz stroke at 5 ms.
+        // Two and a half 1 Hz strokes at its 12.5 ms.
         200,
     );
     steps(
