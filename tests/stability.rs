@@ -491,6 +491,8 @@ fn twenty_millisecond_steps_converge() {
         let (mut sum, mut count) = (0.0, 0.0);
         run_converged(&scene, 3.0, |sim| {
             let t = sim.time_s();
+            // The clock's rounding over these ≤ 4800 steps is ~1e-13 s, far inside 1e-9
+            // and far below the finest step.
             let on_sample = ((t / SAMPLE_S).round() * SAMPLE_S - t).abs() < 1e-9;
             if on_sample && t > cycle_start_s {
                 sum += sim.observe().leg_span_m;

@@ -265,9 +265,14 @@ impl ContactPoint {
             hess += c * n * n.transpose();
         }
         let bound = self.friction_bound_n();
+        let shears = self.film_shear_n_s_per_m > 0.0;
         let tangent = Matrix3::identity() - n * n.transpose();
-        let slip = tangent * ((a - a0) - (b - b0));
-        if self.film_shear_n_s_per_m > 0.0 {
+        let slip = if shears || bound > 0.0 {
+            tangent * ((a - a0) - (b - b0))
+        } else {
+            Vector3::zeros()
+        };
+        if shears {
             // Dissipation ½ c_t |u|²/dt of the slip over the step: the film's Couette
             // shear −c_t u̇, implicit.
             let c = self.film_shear_n_s_per_m / dt_s;
@@ -299,10 +304,7 @@ impl ContactPoint {
         };
         // A term can have zero energy and gradient but a Hessian (no slip yet, no opening
         // yet): only a contact with no active term contributes nothing.
-        let active = gap < 0.0
-            || self.squeeze_n_s_per_m > 0.0
-            || self.film_shear_n_s_per_m > 0.0
-            || bound > 0.0;
+        let active = gap < 0.0 || self.squeeze_n_s_per_m > 0.0 || shears || bound > 0.0;
         if !derivatives || !active {
             return term;
         }

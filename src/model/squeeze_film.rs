@@ -373,15 +373,20 @@ pub fn film_share(
     // −W ∫ p ds and W ∫ ⟨1/h⟩ ds over the piece, trapezoids clipped to [−L/2, L/2].
     let (a, b) = (-0.5 * length_m, 0.5 * length_m);
     let (mut share, mut moment, mut shear) = (0.0, 0.0, 0.0);
+    // ⟨1/h⟩ at the end of the last cell taken, which starts the next one.
+    let mut carried: Option<(f64, f64)> = None;
     for i in 0..n - 1 {
         let (x0, x1) = (s[i].max(a), s[i + 1].min(b));
         if x1 <= x0 {
             continue;
         }
-        shear += 0.5
-            * (profile.mean_inverse_gap_per_m(x0, length_m)
-                + profile.mean_inverse_gap_per_m(x1, length_m))
-            * (x1 - x0);
+        let g0 = match carried {
+            Some((x, g)) if x == x0 => g,
+            _ => profile.mean_inverse_gap_per_m(x0, length_m),
+        };
+        let g1 = profile.mean_inverse_gap_per_m(x1, length_m);
+        carried = Some((x1, g1));
+        shear += 0.5 * (g0 + g1) * (x1 - x0);
         let at = |x: f64| p[i] + (p[i + 1] - p[i]) * (x - s[i]) / (s[i + 1] - s[i]);
         let p0 = if x0 == s[i] { p[i] } else { at(x0) };
         let p1 = if x1 == s[i + 1] { p[i + 1] } else { at(x1) };
@@ -516,6 +521,10 @@ mod tests {
         assert!((c / closed - 1.0).abs() < 2e-3, "{c} vs {closed}");
     }
 
+    /// Low and high edge gaps of the rolled faces the tests take, m: a wedge of ratio 9,
+    /// one barely rolled (ratio 1.025, where the log forms cancel most) and one steep.
+    const ROLLED_EDGES_M: [(f64, f64); 3] = [(1e-6, 9e-6), (2e-6, 2.05e-6), (1e-6, 400e-6)];
+
     /// A long face rolled about its axis, its gap rising across the width from h₁ to h₂:
     /// each slice drains sideways as the across-width wedge, 12 μ G(h₂/h₁)/β³ per length
     /// (β = (h₂ − h₁)/W), which the leak's S(δ) reproduces (the two closed forms agree to
@@ -526,7 +535,7 @@ mod tests {
     #[test]
     fn a_rolled_face_drains_as_the_wedge_across() {
         let (mu, length, width) = (1e-3, 30e-3, 1.5e-3);
-        for (low, high) in [(1e-6, 9e-6), (2e-6, 2.05e-6), (1e-6, 400e-6)] {
+        for (low, high) in ROLLED_EDGES_M {
             let mean = 0.5 * (low + high);
             let spread = (high - low) / (high + low);
             let slope = (high - low) / width;
@@ -579,7 +588,7 @@ mod tests {
             shear(&isolated_face(MIN_FILM_M, 0.0))
         );
         let log_mean = |low: f64, high: f64| (high / low).ln() / (high - low);
-        for (low, high) in [(1e-6, 9e-6), (2e-6, 2.05e-6), (1e-6, 400e-6)] {
+        for (low, high) in ROLLED_EDGES_M {
             let rolled = FilmProfile {
                 half_roll_m: 0.5 * (high - low),
                 ..isolated_face(0.5 * (low + high), 0.0)
