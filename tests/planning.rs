@@ -138,9 +138,9 @@ fn waypoint_controller_walks_the_example_course() {
         .map(|w| distance(w[0], w[1]))
         .sum();
     let mut settings = WaypointSettings::walker();
-    // A budget of twice the time of walking the polyline at 75 µm/s (117 s; the 16 mT
-    // speed before session 6, now 0.65 mm/s): a walker that wanders or tumbles runs out
-    // of time. The course takes ≈ 50 s, most of it turning.
+    // A budget of twice the time of walking the polyline at 75 µm/s (117 s), a speed far
+    // below the walker's 0.65 mm/s at 16 mT: only a walker that wanders or tumbles runs
+    // out of time. The course takes ≈ 23 s, most of it turning.
     settings.time_limit_s = 2.0 * length_m / 75e-6;
     let mut sim = walker();
     let report = follow(&mut sim, &course, &settings, |_| {}).unwrap();
@@ -167,6 +167,25 @@ fn waypoint_controller_walks_the_example_course() {
             .map_or([0.0; 2], |s| s.position_m);
         assert!(distance(p, *w) <= settings.reach_radius_m, "{p:?} vs {w:?}");
     }
+}
+
+/// A walk ends at the period in which the walker comes within the reach radius: from rest
+/// it advances 0.58 mm over its first field period and 0.93 mm over its second (16 mT,
+/// 0.7 Hz), so a waypoint 0.6 mm ahead is reached after one period, where walking on for
+/// the full two periods of a walk would step across the 0.5 mm circle to 0.9 mm beyond.
+#[test]
+fn a_walk_ends_at_the_period_it_reaches_its_waypoint() {
+    let mut settings = WaypointSettings::walker();
+    settings.time_limit_s = 2.0 * settings.gait.period_s();
+    let mut sim = walker();
+    let report = follow(&mut sim, &[[0.6e-3, 0.0]], &settings, |_| {}).unwrap();
+    assert_eq!(report.reached_s.len(), 1, "{:?}", report.samples);
+    assert_eq!(
+        report.samples.len(),
+        1,
+        "one period walked: {:?}",
+        report.samples
+    );
 }
 
 /// The phototaxis controller (thesis §5.5) on the shipped `swimmer_phototaxis` scene,

@@ -27,7 +27,7 @@ pub struct WaypointSettings {
     pub max_turn_rad: f64,
     /// Field periods one turn command is held.
     pub turn_periods: u32,
-    /// Field periods walked between decisions.
+    /// Field periods walked between decisions (fewer when the waypoint is reached first).
     pub walk_periods: u32,
     /// No decision after this sim time, even if waypoints are left, s.
     pub time_limit_s: f64,
@@ -132,6 +132,9 @@ pub fn follow<L: Lockstep>(
             };
             progress(&sample);
             samples.push(sample);
+            if action == Action::Walk && distance(sample.position_m, goal) <= s.reach_radius_m {
+                break;
+            }
         }
     }
     let mut reference = vec![start_m];
@@ -147,11 +150,11 @@ pub fn follow<L: Lockstep>(
 
 impl WaypointSettings {
     /// Settings for the lit `sp1_walker` cross on the floor (`walker_floor_lit.yaml`).
-    /// 16 mT, 0.7 Hz: the field at which it walks clearly (≈ 75 µm/s, README table).
-    /// Reach radius 0.5 mm: more than the centroid advances between two walk decisions
-    /// (2 periods, ≤ 0.3 mm measured), so a walk cannot step across the circle. A turn
-    /// pivots the body about a foot: a 30° bias step turned it 23° within one period and
-    /// threw the centroid 1.1 mm sideways, so turns are limited to 15°, held 2 periods.
+    /// 16 mT, 0.7 Hz: the field at which it walks clearly (0.65 mm/s, README's thesis table).
+    /// Reach radius 0.5 mm, checked after every period of a walk: the walker advances
+    /// ≈ 0.9 mm a period, less than the circle's diameter, so a walk aimed at the waypoint
+    /// cannot step across it. A turn pivots the body about a foot and throws the centroid
+    /// sideways, so turns are limited to 15°, held 2 periods.
     /// A 10° threshold keeps the walk field within 10° of the body: with the field 30°
     /// off the body the gait breaks into tumbling.
     pub fn walker() -> Self {
