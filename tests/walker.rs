@@ -6,6 +6,7 @@
 mod common;
 
 use common::shipped_scene as scene;
+use gelsim::plan::gait::wrap_angle;
 use gelsim::scene::Scene;
 use gelsim::sim::Simulation;
 use std::f64::consts::PI;
@@ -270,7 +271,7 @@ struct Sp2Hour {
     late_m_per_s: f64,
     /// Start of that last third, s.
     late_from_s: f64,
-    /// How far the heading ranged over that last third, rad.
+    /// How far the heading (unwrapped across ±π) ranged over that last third, rad.
     late_heading_range_rad: f64,
     /// Each limb's name, its largest bend over the hour and its bend at the end (mean
     /// curvature, the tangent's turning over the arc length), 1/m.
@@ -284,6 +285,8 @@ fn sp2_hour() -> Sp2Hour {
     let mut peaks = common::limb_bends(&sim);
     let mut x_at = Vec::new();
     let marks = [900.0, 2.0 * hour / 3.0, hour];
+    // The heading unwrapped across ±π (its change per step, wrapped), with its extremes.
+    let mut late_heading: Option<(f64, f64)> = None;
     let mut late_headings = (f64::INFINITY, f64::NEG_INFINITY);
     for mark in marks {
         sim.run_until(mark, |sim| {
@@ -291,8 +294,14 @@ fn sp2_hour() -> Sp2Hour {
                 *peak = peak.max(bend);
             }
             if sim.time_s() > marks[1] {
-                let heading = sim.observe().heading_rad;
-                late_headings = (late_headings.0.min(heading), late_headings.1.max(heading));
+                let raw = sim.observe().heading_rad;
+                let unwrapped =
+                    late_heading.map_or(raw, |(last_raw, last)| last + wrap_angle(raw - last_raw));
+                late_heading = Some((raw, unwrapped));
+                late_headings = (
+                    late_headings.0.min(unwrapped),
+                    late_headings.1.max(unwrapped),
+                );
             }
         })
         .unwrap();
