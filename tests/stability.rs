@@ -332,7 +332,7 @@ fn bright_light_curls_a_strip_into_a_closed_shape() {
 }
 
 /// A strip that curls shut at steps too long for Newton: the SP2 gel of the chapter-4
-/// transient walker as calibrated until session 15 (Ψ = 0.2, which bleaches through more
+/// transient walker at its first estimate (Ψ = 0.2, which bleaches through more
 /// slowly and curls the sheet tighter than the shipped Ψ = 0.8; with that one no step of
 /// this case is hard) on the shipped `strip_lit` sheet (no wires, 10 pieces, in air
 /// without gravity) under its walker's 23.5 mW/cm², at 25 ms steps. Its ends meet after ≈ 2
@@ -477,8 +477,7 @@ fn two_hundred_segments_per_limb() {
 /// resolved inside the implicit step, so the coarse step is still consistent). Every run
 /// samples the span at the same instants, every 20 ms. The span at one instant is no
 /// measure here: the landings' ±4 µm spikes shift by fractions of a millisecond with the
-/// step, so at 3 s it was 0.55 and 0.53 µm off at 20 and 10 ms (session 15, with the
-/// film's shear), and a difference between two fine steps sits at a 0.1 µm floor.
+/// step, so at 3 s it was 0.55 and 0.53 µm off at 20 and 10 ms, and a difference between two fine steps sits at a 0.1 µm floor.
 #[test]
 fn twenty_millisecond_steps_converge() {
     const SAMPLE_S: f64 = 0.02;

@@ -123,8 +123,8 @@ fn bdf2_with_varying_steps_is_second_order() {
 /// landings and lift-offs per second) as dt/4 of backward Euler, then dt/4 and dt/2 of
 /// BDF2. The bound is the 2 % of issue 7's target, for the step's share of the error
 /// alone. The mean speed does not converge smoothly in the step: against 0.3125 ms it
-/// is 0.1, 0.7, 0.7, 1.7, 2.4 and 0.0 % off at 2.5, 3.5, 4, 4.5, 5 and 5.5 ms (session
-/// 15, `gelsim bench --reference 0.0003125,6,40`), which gait cycle a landing falls in
+/// is 0.1, 0.7, 0.7, 1.7, 2.4 and 0.0 % off at 2.5, 3.5, 4, 4.5, 5 and 5.5 ms
+/// (`gelsim bench --reference 0.0003125,6,40`), which gait cycle a landing falls in
 /// moving with it; the shipped step left 5 ms for 4 ms when the film's shear moved it
 /// past the bound. Plain `bdf2`, backward Euler over each whole landing step, was 6.6 %
 /// and 3.4 % off at 5 ms (README, "Speed against error").
