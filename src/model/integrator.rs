@@ -452,6 +452,8 @@ impl Stepper {
             second_order: history.is_some(),
         };
         let mut trial = config.clone();
+        // The Newton update of each iteration, in one buffer for the whole step.
+        let mut direction = vec![Vector6::zeros(); config.position_m.len()];
         // Whether `self.grad`/`self.tree` already hold the derivatives at `config` (an
         // accepted full Newton step assembled them while measuring its merit).
         let mut assembled = None;
@@ -470,7 +472,7 @@ impl Stepper {
                 stats.residual = f64::NAN;
                 break;
             }
-            let Some((direction, shifted)) = self.newton_direction() else {
+            let Some(shifted) = self.newton_direction(&mut direction) else {
                 stats.update_norm = f64::NAN;
                 break;
             };
@@ -1074,21 +1076,25 @@ impl Stepper {
     /// together by a stiff contact by only m/(m + 2k) of their common Newton step, which
     /// stalls Newton on a curled, self-touching sheet. If H is not positive along a CG
     /// direction (an indefinite step) the last iterate is kept, a descent direction.
-    /// `None` when no shift makes P positive definite.
-    fn newton_direction(&mut self) -> Option<(Vec<Vector6<f64>>, bool)> {
-        let rhs: Vec<Vector6<f64>> = self.grad.iter().map(|g| -g).collect();
-        let mut z = rhs.clone();
-        let shifted = self.solve_regularised(&mut z)?;
+    /// p is written to `direction`; `None` when no shift makes P positive definite.
+    fn newton_direction(&mut self, direction: &mut [Vector6<f64>]) -> Option<bool> {
+        let shifted = self.factorize_regularised()?;
+        direction
+            .iter_mut()
+            .zip(&self.grad)
+            .for_each(|(p, g)| *p = -g);
+        self.tree.solve_factored(direction);
         if self.pairs.is_empty() {
-            return Some((z, shifted));
+            return Some(shifted);
         }
         let dot = |u: &[Vector6<f64>], v: &[Vector6<f64>]| -> f64 {
             u.iter().zip(v).map(|(a, b)| a.dot(b)).sum()
         };
-        let bound_step = z.clone();
-        let mut x = vec![Vector6::zeros(); rhs.len()];
+        // The bound's step stays in `direction` unless CG takes a step.
+        let mut z = direction.to_vec();
+        let mut x = vec![Vector6::zeros(); z.len()];
         let mut accepted = 0;
-        let mut r = rhs;
+        let mut r: Vec<Vector6<f64>> = self.grad.iter().map(|g| -g).collect();
         let mut d = z.clone();
         let mut rz = dot(&r, &z);
         let rz0 = rz;
@@ -1117,8 +1123,11 @@ impl Stepper {
             d.iter_mut().zip(&z).for_each(|(d, z)| *d = z + beta * *d);
             rz = rz_next;
         }
-        // H not positive along the very first direction: take the bound's step.
-        Some((if accepted == 0 { bound_step } else { x }, shifted))
+        // H not positive along the very first direction: keep the bound's step.
+        if accepted > 0 {
+            direction.copy_from_slice(&x);
+        }
+        Some(shifted)
     }
 
     /// y = H x for the exact Newton matrix: the tree P less the pair contacts' doubling
@@ -1131,12 +1140,12 @@ impl Stepper {
         }
     }
 
-    /// Solve H p = rhs in place, shifting the diagonal until H is positive definite.
-    /// Returns whether a shift was needed, or `None` when no shift up to 1e12 times the
-    /// mean diagonal makes H positive definite (only a non-finite H does that).
-    fn solve_regularised(&mut self, rhs: &mut [Vector6<f64>]) -> Option<bool> {
-        let original: Vec<Vector6<f64>> = rhs.to_vec();
-        if self.tree.solve(rhs).is_ok() {
+    /// Factorise H for [`BlockTree::solve_factored`], shifting the diagonal until H is
+    /// positive definite. Returns whether a shift was needed, or `None` when no shift up
+    /// to 1e12 times the mean diagonal makes H positive definite (only a non-finite H
+    /// does that).
+    fn factorize_regularised(&mut self) -> Option<bool> {
+        if self.tree.factorize().is_ok() {
             return Some(false);
         }
         // Shift scale per DOF kind: the mean diagonal of translations and of rotations.
@@ -1153,8 +1162,7 @@ impl Stepper {
         while factor <= 1e12 {
             let shift: [f64; 6] = std::array::from_fn(|k| factor * scale[k].max(f64::MIN_POSITIVE));
             self.tree.add_diagonal(&shift);
-            rhs.copy_from_slice(&original);
-            if self.tree.solve(rhs).is_ok() {
+            if self.tree.factorize().is_ok() {
                 return Some(true);
             }
             factor *= 10.0;
