@@ -812,9 +812,8 @@ impl Stepper {
         derivatives: bool,
     ) -> f64 {
         if derivatives {
-            self.tree.clear();
+            self.tree.clear_coupling();
             self.pairs.clear();
-            self.grad.iter_mut().for_each(|g| *g = Vector6::zeros());
         }
         let mut merit = 0.0;
         let inertial = dynamics == Dynamics::Inertial;
@@ -906,8 +905,10 @@ impl Stepper {
                 }
             }
             if derivatives {
-                self.grad[i] += g;
-                self.tree.diag[i] += h;
+                // The piece's own terms come first, as sums and differences started from
+                // +0 (hence never −0): setting them equals adding them to zeros, to the bit.
+                self.grad[i] = g;
+                self.tree.diag[i] = h;
             }
         }
         for ((joint, params), spring) in body.joints.iter().zip(&mech.joints).zip(&frame.springs) {

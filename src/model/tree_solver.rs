@@ -44,9 +44,9 @@ impl BlockTree {
         }
     }
 
-    /// Set all blocks to zero, keeping the structure.
-    pub fn clear(&mut self) {
-        self.diag.iter_mut().for_each(|b| *b = Matrix6::zeros());
+    /// Set the coupling blocks to zero, keeping the structure (an assembly that sets
+    /// every diagonal block whole need not clear those).
+    pub fn clear_coupling(&mut self) {
         self.coupling.iter_mut().for_each(|b| *b = Matrix6::zeros());
     }
 
