@@ -24,7 +24,7 @@ use super::squeeze_film::{FilmProfile, film_share};
 use nalgebra::{UnitQuaternion, Vector3};
 use rapier3d_f64::glamx::{DQuat, DVec3};
 use rapier3d_f64::prelude::{
-    ActiveCollisionTypes, ActiveHooks, BroadPhaseBvh, BvhOptimizationStrategy, CCDSolver,
+    ActiveCollisionTypes, ActiveHooks, BroadPhaseBvh, BvhOptimizationStrategy, CCDSolver, Collider,
     ColliderBuilder, ColliderHandle, ColliderSet, Group, ImpulseJointSet, IntegrationParameters,
     InteractionGroups, InteractionTestMode, IslandManager, MultibodyJointSet, NarrowPhase,
     PairContacts, PairFilterContext, PhysicsHooks, PhysicsPipeline, Pose, RigidBodySet,
@@ -97,21 +97,38 @@ const OBSTACLE_TAG: u128 = 1 << 64;
 /// Rejects contacts between neighbours along the body.
 #[derive(Debug, Clone)]
 struct NeighbourFilter {
-    /// Pieces each piece never collides with, sorted.
-    excluded: Vec<Vec<usize>>,
+    /// Number of pieces.
+    pieces: usize,
+    /// Whether piece a never collides with piece b, at `a * pieces + b`: one load per
+    /// pair and step (rapier asks about every neighbouring pair every step).
+    excluded: Vec<bool>,
+}
+
+impl NeighbourFilter {
+    /// The filter of the lists of [`excluded_neighbours`].
+    fn new(lists: &[Vec<usize>]) -> Self {
+        let pieces = lists.len();
+        let mut excluded = vec![false; pieces * pieces];
+        for (a, list) in lists.iter().enumerate() {
+            for &b in list {
+                excluded[a * pieces + b] = true;
+            }
+        }
+        NeighbourFilter { pieces, excluded }
+    }
+
+    /// Whether the pieces tagged `a` and `b` never collide (obstacles carry the tag bit
+    /// and are never excluded).
+    fn excludes(&self, a: u128, b: u128) -> bool {
+        a < OBSTACLE_TAG && b < OBSTACLE_TAG && self.excluded[a as usize * self.pieces + b as usize]
+    }
 }
 
 impl PhysicsHooks for NeighbourFilter {
     fn filter_contact_pair(&self, context: &PairFilterContext) -> Option<SolverFlags> {
         let a = context.colliders[context.collider1].user_data;
         let b = context.colliders[context.collider2].user_data;
-        // Obstacles carry the tag bit and are never excluded.
-        let excluded = a < OBSTACLE_TAG
-            && b < OBSTACLE_TAG
-            && self.excluded[a as usize]
-                .binary_search(&(b as usize))
-                .is_ok();
-        (!excluded).then(SolverFlags::default)
+        (!self.excludes(a, b)).then(SolverFlags::default)
     }
 }
 
@@ -129,9 +146,8 @@ struct PlaneReach {
 }
 
 impl PlaneReach {
-    fn out_of_reach(&self, context: &PairFilterContext) -> bool {
-        let first = &context.colliders[context.collider1];
-        let second = &context.colliders[context.collider2];
+    /// Whether the pair of `first` and `second` is a piece far above a plane.
+    fn out_of_reach(&self, first: &Collider, second: &Collider) -> bool {
         let (piece, obstacle) = if first.user_data < OBSTACLE_TAG {
             (first, second)
         } else {
@@ -165,10 +181,11 @@ struct PairFilter {
 
 impl PhysicsHooks for PairFilter {
     fn filter_contact_pair(&self, context: &PairFilterContext) -> Option<SolverFlags> {
-        if self.planes.out_of_reach(context) {
-            return None;
-        }
-        self.neighbours.filter_contact_pair(context)
+        let first = &context.colliders[context.collider1];
+        let second = &context.colliders[context.collider2];
+        let skipped = self.planes.out_of_reach(first, second)
+            || self.neighbours.excludes(first.user_data, second.user_data);
+        (!skipped).then(SolverFlags::default)
     }
 }
 
@@ -350,9 +367,7 @@ impl CollisionWorld {
             chains: Chains::of(body, lengths_m),
             obstacles: obstacles.to_vec(),
             filter: PairFilter {
-                neighbours: NeighbourFilter {
-                    excluded: excluded_neighbours(body, lengths_m),
-                },
+                neighbours: NeighbourFilter::new(&excluded_neighbours(body, lengths_m)),
                 planes: PlaneReach {
                     planes: obstacles
                         .iter()
