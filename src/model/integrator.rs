@@ -301,8 +301,12 @@ struct StepFrame {
     /// Pose the step's displacement is measured from: qₙ, or BDF2's q̃.
     start: Configuration,
     predicted: Configuration,
-    /// Rotational inertia (with the fluid's added inertia), kg·m².
-    inertia_world: Vec<Matrix3<f64>>,
+    /// Hessians of each piece's inertial term, M/h² (kg/s²) and I/h² (kg·m²/s², the
+    /// rotational inertia with the fluid's added inertia): fixed over the step, so formed
+    /// once, not at every assembly.
+    inertial_hessian: Vec<(Matrix3<f64>, Matrix3<f64>)>,
+    /// Each piece's magnetic moment at `start`, A·m² (U_mag is measured from it).
+    start_moment_am2: Vec<Vector3<f64>>,
     /// Fluid terms of an inertial step in a fluid; `None` costs nothing per step.
     fluid: Option<FluidFrame>,
     springs: Vec<JointSpring>,
@@ -764,6 +768,25 @@ impl Stepper {
                 mass_world,
             }
         });
+        let inv_h2 = 1.0 / (h_s * h_s);
+        let inertial_hessian = body
+            .segments
+            .iter()
+            .zip(&inertia_world)
+            .enumerate()
+            .map(|(i, (seg, inertia))| {
+                let mass = fluid
+                    .as_ref()
+                    .map_or(Matrix3::identity() * seg.mass_kg, |f| f.mass_world[i]);
+                (mass * inv_h2, inertia * inv_h2)
+            })
+            .collect();
+        let start_moment_am2 = body
+            .segments
+            .iter()
+            .zip(&start.orientation)
+            .map(|(seg, q)| q * seg.moment_body_am2)
+            .collect();
         let damping = if inertial { damping_time_s } else { 0.0 };
         let strain = |joint, params, config| {
             let (p, c) = joint_frames(joint, params, config);
@@ -793,7 +816,8 @@ impl Stepper {
             h_s,
             start,
             predicted,
-            inertia_world,
+            inertial_hessian,
+            start_moment_am2,
             fluid,
             springs,
         }
@@ -836,7 +860,7 @@ impl Stepper {
                 &mut h,
                 &loads.field_t,
                 &(q * seg.moment_body_am2),
-                &(frame.start.orientation[i] * seg.moment_body_am2),
+                &frame.start_moment_am2[i],
             );
             if let Some(bubble) = loads
                 .fluid
@@ -867,15 +891,15 @@ impl Stepper {
                 let m_dx = mass * dx * inv_dt2;
                 merit += 0.5 * dx.dot(&m_dx);
                 g.fixed_rows_mut::<3>(0).add_assign(&m_dx);
-                h.fixed_view_mut::<3, 3>(0, 0).add_assign(&(mass * inv_dt2));
+                let (mass_hessian, rotational_hessian) = &frame.inertial_hessian[i];
+                h.fixed_view_mut::<3, 3>(0, 0).add_assign(mass_hessian);
                 let psi = log(&(q * frame.predicted.orientation[i].inverse()));
-                let k = frame.inertia_world[i] * inv_dt2;
                 add_rotation_term(
                     &mut merit,
                     &mut g,
                     &mut h,
                     &psi,
-                    quadratic(&k, &psi),
+                    quadratic(rotational_hessian, &psi),
                     derivatives,
                 );
                 if let (Some(ff), Some(fluid)) = (&frame.fluid, loads.fluid) {
