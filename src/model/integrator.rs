@@ -301,15 +301,24 @@ struct StepFrame {
     /// Pose the step's displacement is measured from: qₙ, or BDF2's q̃.
     start: Configuration,
     predicted: Configuration,
-    /// Hessians of each piece's inertial term, M/h² (kg/s²) and I/h² (kg·m²/s², the
-    /// rotational inertia with the fluid's added inertia): fixed over the step, so formed
-    /// once, not at every assembly.
-    inertial_hessian: Vec<(Matrix3<f64>, Matrix3<f64>)>,
+    /// Each piece's inertial term: fixed over the step, so formed once, not at every
+    /// assembly.
+    inertia: Vec<InertialTerm>,
     /// Each piece's magnetic moment at `start`, A·m² (U_mag is measured from it).
     start_moment_am2: Vec<Vector3<f64>>,
     /// Fluid terms of an inertial step in a fluid; `None` costs nothing per step.
     fluid: Option<FluidFrame>,
     springs: Vec<JointSpring>,
+}
+
+/// A piece's inertial term ½ Δxᵀ M Δx/h² + ½ ψᵀ I ψ/h² over one step.
+struct InertialTerm {
+    /// Mass, with the fluid's added mass where there is one, kg (world frame).
+    mass: Matrix3<f64>,
+    /// M/h², kg/s².
+    mass_hessian: Matrix3<f64>,
+    /// I/h², the rotational inertia with the fluid's added inertia over h², kg·m²/s².
+    rotational_hessian: Matrix3<f64>,
 }
 
 /// Fluid data frozen at the step start.
@@ -769,16 +778,20 @@ impl Stepper {
             }
         });
         let inv_h2 = 1.0 / (h_s * h_s);
-        let inertial_hessian = body
+        let inertia = body
             .segments
             .iter()
             .zip(&inertia_world)
             .enumerate()
-            .map(|(i, (seg, inertia))| {
+            .map(|(i, (seg, rotational))| {
                 let mass = fluid
                     .as_ref()
                     .map_or(Matrix3::identity() * seg.mass_kg, |f| f.mass_world[i]);
-                (mass * inv_h2, inertia * inv_h2)
+                InertialTerm {
+                    mass,
+                    mass_hessian: mass * inv_h2,
+                    rotational_hessian: rotational * inv_h2,
+                }
             })
             .collect();
         let start_moment_am2 = body
@@ -816,7 +829,7 @@ impl Stepper {
             h_s,
             start,
             predicted,
-            inertial_hessian,
+            inertia,
             start_moment_am2,
             fluid,
             springs,
@@ -884,22 +897,19 @@ impl Stepper {
             if inertial {
                 let inv_dt2 = 1.0 / (dt_s * dt_s);
                 let dx = x - frame.predicted.position_m[i];
-                let mass = frame
-                    .fluid
-                    .as_ref()
-                    .map_or(Matrix3::identity() * seg.mass_kg, |f| f.mass_world[i]);
-                let m_dx = mass * dx * inv_dt2;
+                let inertia = &frame.inertia[i];
+                let m_dx = inertia.mass * dx * inv_dt2;
                 merit += 0.5 * dx.dot(&m_dx);
                 g.fixed_rows_mut::<3>(0).add_assign(&m_dx);
-                let (mass_hessian, rotational_hessian) = &frame.inertial_hessian[i];
-                h.fixed_view_mut::<3, 3>(0, 0).add_assign(mass_hessian);
+                h.fixed_view_mut::<3, 3>(0, 0)
+                    .add_assign(&inertia.mass_hessian);
                 let psi = log(&(q * frame.predicted.orientation[i].inverse()));
                 add_rotation_term(
                     &mut merit,
                     &mut g,
                     &mut h,
                     &psi,
-                    quadratic(rotational_hessian, &psi),
+                    quadratic(&inertia.rotational_hessian, &psi),
                     derivatives,
                 );
                 if let (Some(ff), Some(fluid)) = (&frame.fluid, loads.fluid) {

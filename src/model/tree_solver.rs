@@ -72,15 +72,6 @@ impl BlockTree {
         }
     }
 
-    /// Solve H x = rhs in place of `rhs`: [`BlockTree::factorize`], then
-    /// [`BlockTree::solve_factored`]. Leaves the matrix (`diag`, `coupling`) unchanged;
-    /// allocates nothing.
-    pub fn solve(&mut self, rhs: &mut [Vector6<f64>]) -> Result<(), NotPositiveDefinite> {
-        self.factorize()?;
-        self.solve_factored(rhs);
-        Ok(())
-    }
-
     /// Factorise the current matrix (block LDLᵀ, leaves first) into the workspace that
     /// [`BlockTree::solve_factored`] uses; the matrix itself is left unchanged. With
     /// D_i = L Lᵀ and Y = L⁻¹ B, the parent's pivot loses Bᵀ D_i⁻¹ B = YᵀY.
@@ -264,10 +255,13 @@ mod tests {
         }
         let rhs: Vec<Vector6<f64>> = (0..n).map(|_| Vector6::from_fn(|_, _| rnd())).collect();
         let mut x = rhs.clone();
-        tree.solve(&mut x).unwrap();
-        // The factorisation workspace is reused: a second solve gives the same answer.
+        tree.factorize().unwrap();
+        tree.solve_factored(&mut x);
+        // The factorisation leaves the matrix unchanged and its workspace is reused: a
+        // second factorisation and solve give the same answer.
         let mut again = rhs.clone();
-        tree.solve(&mut again).unwrap();
+        tree.factorize().unwrap();
+        tree.solve_factored(&mut again);
         assert_eq!(x, again);
         let flat =
             nalgebra::DVector::from_iterator(6 * n, rhs.iter().flat_map(|v| v.iter().copied()));
@@ -290,7 +284,6 @@ mod tests {
     fn reports_an_indefinite_pivot() {
         let mut tree = BlockTree::new(vec![None]);
         tree.diag[0] = -Matrix6::identity();
-        let mut rhs = vec![Vector6::zeros()];
-        assert_eq!(tree.solve(&mut rhs), Err(NotPositiveDefinite { node: 0 }));
+        assert_eq!(tree.factorize(), Err(NotPositiveDefinite { node: 0 }));
     }
 }
