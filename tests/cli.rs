@@ -283,7 +283,15 @@ fn bench_compares_each_run_with_the_reference_and_writes_the_report() {
     assert_eq!((csv.segments(5), csv.tip_err(5)), ("80", 0.0));
     let svg = std::fs::read_to_string(dir.join("cantilever_elastica.svg")).unwrap();
     assert!(svg.starts_with("<svg") && svg.matches("<circle").count() >= 2);
-    assert!(dir.join("cantilever_elastica.md").exists());
+    // The report names the fastest run within the 2 % bound: the 5-segment run is 4.2 %
+    // off in the leg-span amplitude (second order in the segments from 80), the run at
+    // the reference's setting 0 %.
+    assert!(
+        stdout.contains("1 of 2 runs; the fastest is dt 0.125 ms, 80 segments"),
+        "{stdout}"
+    );
+    let markdown = std::fs::read_to_string(dir.join("cantilever_elastica.md")).unwrap();
+    assert!(markdown.contains("Within 2 %"), "{markdown}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
@@ -325,6 +333,13 @@ fn bench_measures_against_the_reference_it_is_given() {
     assert!(!bad.status.success());
     assert!(
         stderr.contains("--reference segments = 2.5: must be a whole number >= 1"),
+        "{stderr}"
+    );
+    let bad = bench_cantilever(&dir, &["--within", "0"]);
+    let stderr = String::from_utf8_lossy(&bad.stderr);
+    assert!(!bad.status.success());
+    assert!(
+        stderr.contains("--within = 0: must be a positive percentage"),
         "{stderr}"
     );
 }

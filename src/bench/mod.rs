@@ -366,6 +366,24 @@ pub struct Report {
     pub runs: Vec<Measured>,
 }
 
+impl Report {
+    /// The runs whose headline error ([`Errors::headline`]) is at most `bound`, and the
+    /// fastest of them (largest real-time factor; the first of equals).
+    pub fn within(&self, bound: f64) -> (usize, Option<&(Run, Errors)>) {
+        let passing = self
+            .runs
+            .iter()
+            .filter_map(|run| run.as_ref().ok())
+            .filter(|(_, e)| e.headline(self.length_m) <= bound);
+        passing.fold((0, None), |(count, best), run| {
+            let faster = best.is_none_or(|(b, _): &(Run, Errors)| {
+                run.0.real_time_factor() > b.real_time_factor()
+            });
+            (count + 1, if faster { Some(run) } else { best })
+        })
+    }
+}
+
 /// Measure `grid` for `scene`; `progress` hears each finished run.
 pub fn work_precision(
     scene: &Scene,
@@ -442,6 +460,55 @@ mod tests {
         // Headings are compared on the circle: 3.1 and −3.1 rad are 0.083 rad apart.
         assert!((e.final_heading_rad - (2.0 * std::f64::consts::PI - 6.2)).abs() < 1e-12);
         assert!((e.headline(0.015) - 0.1).abs() < 1e-12);
+    }
+
+    /// Of the runs within the bound, the fastest; runs past it or failed do not count.
+    #[test]
+    fn the_fastest_run_within_the_bound_is_picked() {
+        let reference = measures(2e-4, [1e-3, 0.0, 0.0], [0.01, 0.0, 0.0]);
+        let run = |cpu_s: f64, amplitude_m: f64| {
+            let measures = measures(amplitude_m, [1e-3, 0.0, 0.0], [0.01, 0.0, 0.0]);
+            let errors = Errors::of(&measures, &reference);
+            let setting = Setting {
+                dt_s: cpu_s,
+                segments: 6,
+                layers: 40,
+            };
+            Ok((
+                Run {
+                    setting,
+                    pieces: 25,
+                    sim_time_s: 60.0,
+                    wall_s: cpu_s,
+                    cpu_s: Some(cpu_s),
+                    newton_per_step: 3.0,
+                    measures,
+                },
+                errors,
+            ))
+        };
+        let failed = Setting {
+            dt_s: 0.1,
+            segments: 1,
+            layers: 10,
+        };
+        let report = Report {
+            scene: "test".into(),
+            length_m: 0.0074,
+            reference: run(10.0, 2e-4).unwrap().0,
+            reference_checks: Vec::new(),
+            // 1 % off at 1.2 s, 3 % off at 0.5 s, 0.5 % off at 2 s, and a failure.
+            runs: vec![
+                run(1.2, 2.02e-4),
+                run(0.5, 2.06e-4),
+                run(2.0, 2.01e-4),
+                Err((failed, "diverged".into())),
+            ],
+        };
+        let (count, fastest) = report.within(0.02);
+        assert_eq!(count, 2);
+        assert_eq!(fastest.unwrap().0.cpu_s, Some(1.2));
+        assert_eq!(report.within(0.001), (0, None));
     }
 
     /// A 2 µm swing at 0.7 Hz under spikes of 4 µm, one per half period, on a 7.4 mm

@@ -23,9 +23,18 @@ pub struct GridArgs {
     pub reference: Option<Vec<f64>>,
 }
 
-/// Measure the grid for `path`, print the table, write `<stem>.csv`, `<stem>.md` and
-/// `<stem>.svg` into `out_dir`.
-pub fn bench(path: &Path, args: GridArgs, out_dir: &Path) -> Result<(), Box<dyn Error>> {
+/// Measure the grid for `path`, print the table and the fastest run within
+/// `within_percent` of the reference, write `<stem>.csv`, `<stem>.md` and `<stem>.svg`
+/// into `out_dir`.
+pub fn bench(
+    path: &Path,
+    args: GridArgs,
+    within_percent: f64,
+    out_dir: &Path,
+) -> Result<(), Box<dyn Error>> {
+    if !(within_percent.is_finite() && within_percent > 0.0) {
+        return Err(format!("--within = {within_percent}: must be a positive percentage").into());
+    }
     let scene = Scene::load(path)?;
     let has_chemistry = Simulation::from_scene(&scene)?
         .submodels()
@@ -76,7 +85,7 @@ pub fn bench(path: &Path, args: GridArgs, out_dir: &Path) -> Result<(), Box<dyn 
             run.real_time_factor()
         );
     })?;
-    let markdown = table(&report);
+    let markdown = table(&report) + &fastest_within(&report, within_percent);
     print!("{markdown}");
     std::fs::create_dir_all(out_dir)
         .map_err(|e| format!("cannot create {}: {e}", out_dir.display()))?;
@@ -210,6 +219,29 @@ fn table(report: &Report) -> String {
         }
     }
     out
+}
+
+/// The line naming the fastest run whose headline error is within `percent` %.
+fn fastest_within(report: &Report, percent_bound: f64) -> String {
+    let (count, fastest) = report.within(percent_bound / 100.0);
+    let what = format!(
+        "Within {percent_bound} % (the larger of the leg-span amplitude and mean velocity \
+         errors; the tip error over the body's length where neither is resolved)"
+    );
+    match fastest {
+        Some((run, e)) => format!(
+            "\n{what}: {count} of {} runs; the fastest is dt {} ms, {} segments, {} layers, \
+             at real-time factor {:.1} (leg-span amplitude {}, mean velocity {}).\n",
+            report.runs.len(),
+            run.setting.dt_s * 1e3,
+            run.setting.segments,
+            run.setting.layers,
+            run.real_time_factor(),
+            percent(e.leg_span_amplitude),
+            percent(e.mean_velocity)
+        ),
+        None => format!("\n{what}: none of the {} runs.\n", report.runs.len()),
+    }
 }
 
 /// The report as CSV, one row per run (the reference first, with empty errors).

@@ -176,6 +176,10 @@ enum Command {
         /// The converged reference as DT_S,SEGMENTS,LAYERS (default: dt/8, 4n, 2L).
         #[arg(long, value_delimiter = ',', num_args = 1)]
         reference: Option<Vec<f64>>,
+        /// Error bound, %: the report names the fastest run within it (the speed
+        /// target's 2 % by default).
+        #[arg(long, default_value_t = 2.0)]
+        within: f64,
         /// Folder for <scene stem>.csv, .md and .svg.
         #[arg(long, default_value = "benches/reports")]
         out_dir: PathBuf,
@@ -233,6 +237,7 @@ pub fn main() -> ExitCode {
             segments,
             layers,
             reference,
+            within,
             out_dir,
         } => bench::bench(
             &scene,
@@ -243,6 +248,7 @@ pub fn main() -> ExitCode {
                 layers,
                 reference,
             },
+            within,
             &out_dir,
         ),
         Command::Resim { file, scene, out } => {
