@@ -147,7 +147,8 @@ impl Client {
             Ok(pending)
         };
         let mut pending = send()?;
-        let mut checked = Instant::now();
+        let mut sent = Instant::now();
+        let mut checked = sent;
         loop {
             let receive = || -> Result<Option<Resp>, IpcError> {
                 while let Some(reply) = pending.receive().map_err(|e| transport(&e))? {
@@ -157,8 +158,9 @@ impl Client {
                 }
                 Ok(None)
             };
-            if let Some(reply) = receive()? {
-                return Ok(reply);
+            // The reply of a short call comes sooner than a sleeping client would wake.
+            if let Some(reply) = service::poll_briefly(sent, || receive().transpose()) {
+                return reply;
             }
             if !pending.is_connected() {
                 // The reply may have come just before the server let the request go.
@@ -170,6 +172,7 @@ impl Client {
                 // again; if it ran after all, the server answers from its recent replies.
                 drop(pending);
                 pending = send()?;
+                sent = Instant::now();
             }
             // Returns at the next reply event (any client's) or after POLL.
             self.replies

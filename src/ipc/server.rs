@@ -324,7 +324,7 @@ impl Server {
         waitset
             .wait_and_process(|id| {
                 if id.has_event_from(&woken) || id.has_event_from(&tick) {
-                    core.poll(requests, sim);
+                    core.poll_in_turn(requests, sim);
                 }
                 CallbackProgression::Continue
             })
@@ -334,6 +334,27 @@ impl Server {
 }
 
 impl Core {
+    /// [`Core::poll`] for `gelsim serve`, whose robot only advances in its clients' calls:
+    /// after an answer it goes on answering without sleeping while the next request comes
+    /// within [`service::POLL_BEFORE_SLEEP`] of the last (a lockstep client's next call
+    /// usually follows at once), for at most a tick in all: the server then sees to its
+    /// signals, and the notifications left pending wake it again at once. (A lockstep
+    /// `gelsim node` polls plainly: it checks its duration and stop flag after each poll.)
+    fn poll_in_turn(
+        &mut self,
+        requests: &Listener<ipc::Service>,
+        served: &mut impl Served,
+    ) -> bool {
+        let answered = self.poll(requests, served);
+        let serving = Instant::now();
+        let mut more = answered;
+        while more && serving.elapsed() < TICK {
+            more = service::poll_briefly(Instant::now(), || self.answer_all(served).then_some(()))
+                .is_some();
+        }
+        answered
+    }
+
     /// [`Endpoint::poll`], the notifications coming on `requests`.
     fn poll(&mut self, requests: &Listener<ipc::Service>, served: &mut impl Served) -> bool {
         // Drain the notifications (they only wake a waiting host).

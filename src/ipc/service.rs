@@ -13,9 +13,32 @@ use iceoryx2::port::notifier::Notifier;
 use iceoryx2::prelude::*;
 use iceoryx2::service::port_factory::{event, publish_subscribe, request_response};
 use std::fmt::{Debug, Display};
+use std::time::{Duration, Instant};
 
 /// Clients one server accepts at once.
 pub const MAX_CLIENTS: usize = 16;
+
+/// How long a client waiting for its reply, and a server that has just answered, poll
+/// before they sleep on an event. Waking a sleeping process costs about 100 µs on an idle
+/// virtual machine (`cargo bench --bench ipc_latency`: a Steps(0) round trip of ≈ 110 µs
+/// idle, ≈ 35 µs with a core kept busy), more than a strip's mechanics step (≈ 60 µs), so
+/// a lockstep loop of short calls polls through its partner's turn; a long call costs at
+/// most this much CPU a side before sleeping.
+pub const POLL_BEFORE_SLEEP: Duration = Duration::from_micros(200);
+
+/// Call `ready` until it yields something or [`POLL_BEFORE_SLEEP`] has passed since
+/// `since` (at least once either way).
+pub fn poll_briefly<T>(since: Instant, mut ready: impl FnMut() -> Option<T>) -> Option<T> {
+    loop {
+        if let Some(value) = ready() {
+            return Some(value);
+        }
+        if since.elapsed() >= POLL_BEFORE_SLEEP {
+            return None;
+        }
+        std::hint::spin_loop();
+    }
+}
 
 /// A request-response service of this adapter.
 pub(super) type RequestResponse<Req, Resp> =
@@ -274,5 +297,34 @@ impl Services {
             .listener_builder()
             .create()
             .map_err(setup("event listener".into()))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn polling_stops_at_the_first_value_or_after_its_window() {
+        let mut calls = 0;
+        let third = poll_briefly(Instant::now(), || {
+            calls += 1;
+            (calls == 3).then_some(calls)
+        });
+        assert_eq!(third, Some(3));
+        let start = Instant::now();
+        assert_eq!(poll_briefly(start, || None::<()>), None);
+        assert!(start.elapsed() >= POLL_BEFORE_SLEEP);
+        // Past its window already, it still looks once.
+        let mut looked = false;
+        let late = Instant::now() - 2 * POLL_BEFORE_SLEEP;
+        assert_eq!(
+            poll_briefly(late, || {
+                looked = true;
+                Some(())
+            }),
+            Some(())
+        );
+        assert!(looked);
     }
 }
