@@ -477,7 +477,8 @@ fn two_hundred_segments_per_limb() {
 /// resolved inside the implicit step, so the coarse step is still consistent). Every run
 /// samples the span at the same instants, every 20 ms. The span at one instant is no
 /// measure here: the landings' ±4 µm spikes shift by fractions of a millisecond with the
-/// step, so at 3 s it was 0.55 and 0.53 µm off at 20 and 10 ms, and a difference between two fine steps sits at a 0.1 µm floor.
+/// step, so at 3 s it was 0.55 and 0.53 µm off at 20 and 10 ms, and a difference between
+/// two fine steps sits at a 0.1 µm floor.
 #[test]
 fn twenty_millisecond_steps_converge() {
     const SAMPLE_S: f64 = 0.02;

@@ -97,30 +97,20 @@ const OBSTACLE_TAG: u128 = 1 << 64;
 /// Rejects contacts between neighbours along the body.
 #[derive(Debug, Clone)]
 struct NeighbourFilter {
-    /// Number of pieces.
-    pieces: usize,
-    /// Whether piece a never collides with piece b, at `a * pieces + b`: one load per
-    /// pair and step (rapier asks about every neighbouring pair every step).
-    excluded: Vec<bool>,
+    /// Pieces each piece never collides with, sorted (short lists: memory linear in the
+    /// pieces, where a pieces × pieces table would take 64 MB at 2000 per limb).
+    excluded: Vec<Vec<usize>>,
 }
 
 impl NeighbourFilter {
-    /// The filter of the lists of [`excluded_neighbours`].
-    fn new(lists: &[Vec<usize>]) -> Self {
-        let pieces = lists.len();
-        let mut excluded = vec![false; pieces * pieces];
-        for (a, list) in lists.iter().enumerate() {
-            for &b in list {
-                excluded[a * pieces + b] = true;
-            }
-        }
-        NeighbourFilter { pieces, excluded }
-    }
-
     /// Whether the pieces tagged `a` and `b` never collide (obstacles carry the tag bit
     /// and are never excluded).
     fn excludes(&self, a: u128, b: u128) -> bool {
-        a < OBSTACLE_TAG && b < OBSTACLE_TAG && self.excluded[a as usize * self.pieces + b as usize]
+        a < OBSTACLE_TAG
+            && b < OBSTACLE_TAG
+            && self.excluded[a as usize]
+                .binary_search(&(b as usize))
+                .is_ok()
     }
 }
 
@@ -367,7 +357,9 @@ impl CollisionWorld {
             chains: Chains::of(body, lengths_m),
             obstacles: obstacles.to_vec(),
             filter: PairFilter {
-                neighbours: NeighbourFilter::new(&excluded_neighbours(body, lengths_m)),
+                neighbours: NeighbourFilter {
+                    excluded: excluded_neighbours(body, lengths_m),
+                },
                 planes: PlaneReach {
                     planes: obstacles
                         .iter()

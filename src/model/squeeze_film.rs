@@ -282,14 +282,19 @@ impl FilmShare {
     }
 }
 
+/// Below this spread δ the rolled-face factors take their series to δ⁶, exact to rounding
+/// there (next term < 1e-16); above it their closed forms, whose cancellation is then
+/// still small.
+const SERIES_BELOW_SPREAD: f64 = 0.01;
+
 /// S(δ) = 3(artanh δ − δ)/δ³ = Σₖ 3δ²ᵏ/(2k + 3): how much more a gap rising linearly
 /// across the width from h̄(1 − δ) to h̄(1 + δ) resists the flow out across it than a
 /// uniform h̄. The across-width problem (h³p′)′ = 12 μ ḣ, p = 0 at both edges, has
 /// ∫p dy = −12 μ ḣ (I₂ − I₁²/I₀) with I_k = ∫ y^k h⁻³ dy, which is −μ ḣ W³ S(δ)/h̄³
 /// (1 for δ = 0, the uniform gap's μ W³ ḣ/h³; it grows as ln(1/(1 − δ)) as the low edge
-/// closes). Below δ = 0.01 the series to δ⁶ is exact to rounding (next term < 1e-16).
+/// closes). Series below [`SERIES_BELOW_SPREAD`].
 fn leak_factor(spread: f64) -> f64 {
-    if spread < 0.01 {
+    if spread < SERIES_BELOW_SPREAD {
         let d2 = spread * spread;
         1.0 + d2 * (0.6 + d2 * (3.0 / 7.0 + d2 / 3.0))
     } else {
@@ -299,10 +304,10 @@ fn leak_factor(spread: f64) -> f64 {
 
 /// (1/W) ∫ h̄/h dy = artanh(δ)/δ = Σₖ δ²ᵏ/(2k + 1) for a gap rising linearly across the
 /// width from h̄(1 − δ) to h̄(1 + δ): how much more a rolled face's film shears than at
-/// a uniform h̄ (it grows as ½ ln(1/(1 − δ)) as the low edge closes). Below δ = 0.01 the
-/// series to δ⁶ is exact to rounding.
+/// a uniform h̄ (it grows as ½ ln(1/(1 − δ)) as the low edge closes). Series below
+/// [`SERIES_BELOW_SPREAD`].
 fn inverse_gap_factor(spread: f64) -> f64 {
-    if spread < 0.01 {
+    if spread < SERIES_BELOW_SPREAD {
         let d2 = spread * spread;
         1.0 + d2 * (1.0 / 3.0 + d2 * (0.2 + d2 / 7.0))
     } else {
@@ -525,6 +530,23 @@ mod tests {
     /// one barely rolled (ratio 1.025, where the log forms cancel most) and one steep.
     const ROLLED_EDGES_M: [(f64, f64); 3] = [(1e-6, 9e-6), (2e-6, 2.05e-6), (1e-6, 400e-6)];
 
+    /// A level face whose gap rises across its width from `low` to `high`, m.
+    fn rolled_face(low: f64, high: f64) -> FilmProfile {
+        FilmProfile {
+            half_roll_m: 0.5 * (high - low),
+            ..isolated_face(0.5 * (low + high), 0.0)
+        }
+    }
+
+    /// A rolled-face factor is exactly 1 unrolled, and its series and closed form meet at
+    /// the switch to the rounding of the closed form there (≈ ε/δ² ≈ 1e-12).
+    fn assert_series_meets_closed_form(factor: fn(f64) -> f64) {
+        assert_eq!(factor(0.0), 1.0);
+        let below = factor(SERIES_BELOW_SPREAD - 1e-12);
+        let above = factor(SERIES_BELOW_SPREAD);
+        assert!((below / above - 1.0).abs() < 1e-11, "{below} vs {above}");
+    }
+
     /// A long face rolled about its axis, its gap rising across the width from h₁ to h₂:
     /// each slice drains sideways as the across-width wedge, 12 μ G(h₂/h₁)/β³ per length
     /// (β = (h₂ − h₁)/W), which the leak's S(δ) reproduces (the two closed forms agree to
@@ -547,11 +569,7 @@ mod tests {
                 (per_length / leak - 1.0).abs() < 1e-7,
                 "{per_length} vs {leak}"
             );
-            let rolled = FilmProfile {
-                half_roll_m: 0.5 * (high - low),
-                ..isolated_face(mean, 0.0)
-            };
-            let c = film_share(mu, length, width, &rolled).damping_n_s_per_m;
+            let c = film_share(mu, length, width, &rolled_face(low, high)).damping_n_s_per_m;
             let k = (12.0 / (width * width * leak_factor(spread) * (1.0 + spread * spread))).sqrt();
             let half_kl = 0.5 * k * length;
             let closed = leak * length * (1.0 - half_kl.tanh() / half_kl);
@@ -561,11 +579,7 @@ mod tests {
                 "{low} to {high}: {c} vs {closed}"
             );
         }
-        // Unrolled, the factor is exactly 1; the series and the closed form meet at the
-        // switch to rounding of the closed form there (≈ ε/δ² ≈ 1e-12).
-        assert_eq!(leak_factor(0.0), 1.0);
-        let (below, above) = (leak_factor(0.01 - 1e-12), leak_factor(0.01));
-        assert!((below / above - 1.0).abs() < 1e-11, "{below} vs {above}");
+        assert_series_meets_closed_form(leak_factor);
     }
 
     /// A face sliding over its film shears it as Couette flow, μ ∫∫ dA/h: exactly μLW/h at
@@ -589,14 +603,10 @@ mod tests {
         );
         let log_mean = |low: f64, high: f64| (high / low).ln() / (high - low);
         for (low, high) in ROLLED_EDGES_M {
-            let rolled = FilmProfile {
-                half_roll_m: 0.5 * (high - low),
-                ..isolated_face(0.5 * (low + high), 0.0)
-            };
             let closed = mu * length * width * log_mean(low, high);
             // artanh(δ)/δ against the logarithm: rounding of ln(1 + (r − 1)) ≈ ε/(r − 1),
             // 1e-14 at r = 1.025.
-            let c = shear(&rolled);
+            let c = shear(&rolled_face(low, high));
             assert!(
                 (c / closed - 1.0).abs() < 1e-12,
                 "{low} to {high}: {c} vs {closed}"
@@ -612,9 +622,7 @@ mod tests {
                 "tilted {low} to {high}: {c} vs {closed}"
             );
         }
-        assert_eq!(inverse_gap_factor(0.0), 1.0);
-        let (below, above) = (inverse_gap_factor(0.01 - 1e-12), inverse_gap_factor(0.01));
-        assert!((below / above - 1.0).abs() < 1e-11, "{below} vs {above}");
+        assert_series_meets_closed_form(inverse_gap_factor);
     }
 
     /// The film under a curved limb landing on its tip is the same however finely the limb
