@@ -1,5 +1,6 @@
-//! Round-trip latency of one lockstep `step` call: over iceoryx2 (`gelsim serve` in a child
-//! process, `gelsim::ipc::Client`) against the same call on an in-process `LocalSim`.
+//! Round-trip latency of one lockstep `step` call: over iceoryx2 (`gelsim::ipc::Client`
+//! to `gelsim serve`, and to a `gelsim node --rate lockstep --ipc`, each in a child
+//! process) against the same call on an in-process `LocalSim`.
 //!
 //! `cargo bench --bench ipc_latency` prints, for `Steps(0)` (apply nothing, observe: the
 //! transport and the observation copy) and `Steps(1)` (one mechanics step), the median,
@@ -11,7 +12,7 @@ use gelsim::sim::Simulation;
 use gelsim::sim::lockstep::{Advance, LocalSim, Lockstep};
 use gelsim::sim::submodels::Drive;
 use std::path::Path;
-use std::process::{Command, Stdio};
+use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
 const SCENE: &str = "launch_configs/strip_lit.yaml";
@@ -36,22 +37,54 @@ fn measure(mut call: impl FnMut()) -> (f64, f64, f64) {
 }
 
 fn report(what: &str, (median, p90, mean): (f64, f64, f64)) {
-    println!("{what:<34} median {median:>9.1} µs   p90 {p90:>9.1} µs   mean {mean:>9.1} µs");
+    println!("{what:<60} median {median:>9.1} µs   p90 {p90:>9.1} µs   mean {mean:>9.1} µs");
+}
+
+/// Start `gelsim ARGS SCENE` serving `prefix/robot` and connect to it.
+fn start(args: &[&str], scene: &Path, prefix: &str) -> (Child, Client) {
+    let child = Command::new(env!("CARGO_BIN_EXE_gelsim"))
+        .args(args)
+        .arg(scene)
+        .args(["--namespace", "robot"])
+        .stdout(Stdio::null())
+        .spawn()
+        .expect("start gelsim");
+    let client =
+        Client::connect(prefix, "robot", Duration::from_secs(120)).expect("connect to gelsim");
+    (child, client)
+}
+
+/// End a server started by [`start`] as Ctrl-C would.
+fn stop(mut child: Child) {
+    let _ = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status();
+    let _ = child.wait();
 }
 
 fn main() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let scene = root.join(SCENE);
     let prefix = format!("gelsim-bench-{}", std::process::id());
-    let mut server = Command::new(env!("CARGO_BIN_EXE_gelsim"))
-        .arg("serve")
-        .arg(&scene)
-        .args(["--prefix", &prefix, "--namespace", "robot"])
-        .stdout(Stdio::null())
-        .spawn()
-        .expect("start gelsim serve");
-    let mut client =
-        Client::connect(&prefix, "robot", Duration::from_secs(120)).expect("connect to the server");
+    // A DDS domain of its own, so the node meets no other ROS 2 graph on this machine.
+    let domain = (200 + std::process::id() % 30).to_string();
+    let servers: [(&str, Vec<&str>); 2] = [
+        ("gelsim serve", vec!["serve", "--prefix", &prefix]),
+        (
+            "gelsim node --rate lockstep",
+            vec![
+                "node",
+                "--rate",
+                "lockstep",
+                "--ipc",
+                "--ipc-prefix",
+                &prefix,
+                "--domain-id",
+                &domain,
+                "--no-record",
+            ],
+        ),
+    ];
     let loaded = Scene::load(&scene).expect("scene");
     let mut local = LocalSim::new(Simulation::from_scene_for(&loaded, Drive::Commanded).unwrap());
 
@@ -66,16 +99,21 @@ fn main() {
                 local.step(&[], advance).unwrap();
             }),
         );
-        report(
-            &format!("iceoryx2 Client::step {label}"),
-            measure(|| {
-                client.step(&[], advance).unwrap();
-            }),
-        );
     }
-    drop(client);
-    let _ = Command::new("kill")
-        .args(["-TERM", &server.id().to_string()])
-        .status();
-    let _ = server.wait();
+    for (name, args) in &servers {
+        let (child, mut client) = start(args, &scene, &prefix);
+        for (label, advance) in [
+            ("Steps(0)", Advance::Steps(0)),
+            ("Steps(1)", Advance::Steps(1)),
+        ] {
+            report(
+                &format!("iceoryx2 Client::step {label} ({name})"),
+                measure(|| {
+                    client.step(&[], advance).unwrap();
+                }),
+            );
+        }
+        drop(client);
+        stop(child);
+    }
 }

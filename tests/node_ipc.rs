@@ -426,3 +426,43 @@ fn lockstep_needs_ipc_and_one_robot_and_a_second_node_on_the_same_names_is_refus
     drop(first);
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// A lockstep node answers a client's back-to-back calls without sleeping between them,
+/// but still looks at its `--duration` before each: stepped one mechanics step a call as
+/// fast as the client can, it stops at the duration's step exactly, and the call after
+/// that fails because the node is gone, not with a later time.
+#[test]
+fn a_lockstep_node_stops_at_its_duration_under_back_to_back_calls() {
+    let dir = scratch("nodeipc", "duration");
+    let prefix = prefix("duration");
+    let args = lockstep_args(&prefix);
+    let mut args: Vec<&str> = args.iter().map(String::as_str).collect();
+    args.extend(["--no-record", "--duration", "0.3"]);
+    let mut node = Node::start(&dir, &[SCENE], domain(0), &args);
+    let mut client = connect(&prefix);
+    let mut times = Vec::new();
+    let ended = loop {
+        match client.step(&[], Advance::Steps(1)) {
+            Ok(obs) => times.push(obs.time_s),
+            Err(e) => break e,
+        }
+        assert!(
+            times.len() <= 100,
+            "the node stepped past its duration: {times:?}"
+        );
+    };
+    assert!(matches!(ended, IpcError::ServerGone(_)), "{ended}");
+    // 0.3 s at the scene's DT_S: 30 calls, the last ending at 0.3 s (to the rounding of
+    // the summed steps).
+    let calls = (0.3 / DT_S).round() as usize;
+    assert_eq!(times.len(), calls, "{times:?}");
+    assert!((times[calls - 1] - 0.3).abs() < 1e-9, "{times:?}");
+    let status = finish(node.child.take().unwrap(), "the lockstep node", CONNECT);
+    assert!(status.success(), "{}", node.log());
+    assert!(
+        node.log().contains("stopped at t = 0.300 s"),
+        "{}",
+        node.log()
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -88,6 +88,8 @@ pub struct Endpoint {
     /// Wakes the host when a client has sent a request.
     requests: Listener<ipc::Service>,
     core: Core,
+    /// Since when [`Endpoint::serve_next`] has answered without sleeping, if it is.
+    answering_since: Option<Instant>,
 }
 
 /// A lockstep server of one robot (`gelsim serve`): an [`Endpoint`] around a [`LocalSim`].
@@ -238,6 +240,7 @@ impl Endpoint {
         Ok(Endpoint {
             requests: Services::listener(&services.requests)?,
             core,
+            answering_since: None,
         })
     }
 
@@ -264,7 +267,7 @@ impl Endpoint {
 
     /// Wait until a client sends a request, `timeout` passes or a signal arrives
     /// (whichever is first: the host then looks at its own stop flag).
-    pub fn wait(&self, timeout: Duration) -> Result<(), IpcError> {
+    fn wait(&self, timeout: Duration) -> Result<(), IpcError> {
         match self.requests.timed_wait(|_| {}, timeout) {
             Ok(_) | Err(ListenerWaitError::InterruptSignal) => Ok(()),
             Err(e) => Err(IpcError::Transport(format!("waiting for requests: {e}"))),
@@ -276,6 +279,28 @@ impl Endpoint {
     /// that dies mid-request only loses its reply; a bad request gets a reply saying why.
     pub fn poll(&mut self, served: &mut impl Served) -> bool {
         self.core.poll(&self.requests, served)
+    }
+
+    /// For a host that advances only in its clients' calls and looks at its own stop
+    /// conditions between them: answer the waiting requests, waiting up to `idle` for one
+    /// ([`Endpoint::wait`], then [`Endpoint::poll`]); true if one was answered. Right after
+    /// an answer it does not sleep but polls for the next request for up to
+    /// [`service::POLL_BEFORE_SLEEP`] (a lockstep client's next call usually follows at
+    /// once), for at most a tick in a row, after which it waits and polls as before.
+    pub fn serve_next(
+        &mut self,
+        idle: Duration,
+        served: &mut impl Served,
+    ) -> Result<bool, IpcError> {
+        let answering = self.answering_since.filter(|since| since.elapsed() < TICK);
+        let answered = if answering.is_some() {
+            self.core.answer_soon(served)
+        } else {
+            self.wait(idle)?;
+            self.poll(served)
+        };
+        self.answering_since = answered.then(|| answering.unwrap_or_else(Instant::now));
+        Ok(answered)
     }
 }
 
@@ -308,7 +333,7 @@ impl Server {
     /// its reply; a bad request gets a reply saying why; either way the server goes on.
     pub fn run(&mut self) -> Result<(), IpcError> {
         let Server {
-            endpoint: Endpoint { requests, core },
+            endpoint: Endpoint { requests, core, .. },
             sim,
         } = self;
         let failed = |e: &dyn std::fmt::Display| IpcError::Setup(format!("waitset: {e}"));
@@ -339,7 +364,8 @@ impl Core {
     /// within [`service::POLL_BEFORE_SLEEP`] of the last (a lockstep client's next call
     /// usually follows at once), for at most a tick in all: the server then sees to its
     /// signals, and the notifications left pending wake it again at once. (A lockstep
-    /// `gelsim node` polls plainly: it checks its duration and stop flag after each poll.)
+    /// `gelsim node`, which checks its duration and stop flag between calls, does the same
+    /// one call at a time through [`Endpoint::serve_next`].)
     fn poll_in_turn(
         &mut self,
         requests: &Listener<ipc::Service>,
@@ -349,10 +375,15 @@ impl Core {
         let serving = Instant::now();
         let mut more = answered;
         while more && serving.elapsed() < TICK {
-            more = service::poll_briefly(Instant::now(), || self.answer_all(served).then_some(()))
-                .is_some();
+            more = self.answer_soon(served);
         }
         answered
+    }
+
+    /// Answer the requests that come within [`service::POLL_BEFORE_SLEEP`] from now,
+    /// polling without sleeping; true if one came.
+    fn answer_soon(&mut self, served: &mut impl Served) -> bool {
+        service::poll_briefly(Instant::now(), || self.answer_all(served).then_some(())).is_some()
     }
 
     /// [`Endpoint::poll`], the notifications coming on `requests`.

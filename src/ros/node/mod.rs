@@ -409,14 +409,16 @@ fn run_lockstep(
         if stop.load(Ordering::SeqCst) || config.duration_s.is_some_and(|d| t + 0.5 * dt >= d) {
             return Ok(t);
         }
-        endpoint.wait(LOCKSTEP_IDLE_WAIT)?;
         let mut fatal = None;
-        endpoint.poll(&mut Stepped {
-            robot: &mut *robot,
-            outputs: &mut *outputs,
-            rec: &mut *rec,
-            fatal: &mut fatal,
-        });
+        endpoint.serve_next(
+            LOCKSTEP_IDLE_WAIT,
+            &mut Stepped {
+                robot: &mut *robot,
+                outputs: &mut *outputs,
+                rec: &mut *rec,
+                fatal: &mut fatal,
+            },
+        )?;
         if let Some(e) = fatal {
             return Err(e);
         }
