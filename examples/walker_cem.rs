@@ -23,10 +23,12 @@ const SAMPLE_S: f64 = 0.5;
 
 fn main() {
     let out = common::out_dir();
-    // 2 × (3 s turn + 17 s walk): at ≈ 75 µm/s (16 mT) about 2.5 mm of walking, so the
-    // goal 2.1 mm away at 19° left of the start heading is within reach, but not at
-    // every frequency and amplitude in the thesis's range (fig. 4.2F: 0.3–0.7 Hz,
-    // 11.5–16 mT, where the sp1_walker preset does not flip).
+    // 2 × (3 s turn + 17 s walk) over the thesis's range (fig. 4.2F: 0.3–0.7 Hz,
+    // 11.5–16 mT, where the sp1_walker preset does not flip). The walker covers 34 s ×
+    // 0.65 mm/s ≈ 22 mm at 16 mT and 0.7 Hz, but 0.02 mm/s or less at 11.5 mT or 0.3 Hz
+    // (README, thesis table), so the goal 2.1 mm away at 19° left of the start heading
+    // is within reach of only part of the box: the plan must find the walking corner and
+    // then not overshoot.
     let problem = WalkerGoal {
         goal_m: [2.0e-3, 0.7e-3],
         segments: 2,

@@ -48,6 +48,17 @@ fn run_writes_a_summary_for_a_shipped_scene() {
     );
 }
 
+/// The sub-models every run reports at start, each with its state and reason.
+const SUBMODELS: [&str; 7] = [
+    "photochemistry",
+    "swelling",
+    "magnetics",
+    "gravity",
+    "contact",
+    "self_contact",
+    "fluid",
+];
+
 #[test]
 fn check_reports_submodels_for_every_shipped_scene() {
     for entry in std::fs::read_dir("launch_configs").unwrap() {
@@ -63,14 +74,7 @@ fn check_reports_submodels_for_every_shipped_scene() {
             path.display(),
             String::from_utf8_lossy(&result.stderr)
         );
-        for name in [
-            "photochemistry",
-            "swelling",
-            "magnetics",
-            "gravity",
-            "fluid",
-            "contact",
-        ] {
+        for name in SUBMODELS {
             assert!(stdout.contains(name), "{}: {stdout}", path.display());
         }
         // `solver.integrator: auto` (no shipped scene sets another) resolves to BDF2
@@ -162,14 +166,7 @@ fn every_shipped_scene_runs_with_the_submodels_it_needs() {
         assert_eq!(active("contact"), contact, "{name} contact");
         // The sub-model report is printed at start, with a reason for each.
         let stderr = String::from_utf8_lossy(&result.stderr);
-        for m in [
-            "photochemistry",
-            "swelling",
-            "magnetics",
-            "gravity",
-            "fluid",
-            "contact",
-        ] {
+        for m in SUBMODELS {
             assert!(
                 stderr.contains(m),
                 "{name}: start report lacks {m}: {stderr}"

@@ -22,22 +22,65 @@ fn plate_scene(environment: &str) -> String {
     )
 }
 
-#[test]
-fn plate_settles_broadside_at_the_drag_terminal_velocity_without_overshoot() {
-    let scene = Scene::from_yaml_str(&plate_scene("{medium: {kind: water}}")).unwrap();
-    let mut sim = Simulation::from_scene(&scene).unwrap();
+/// The plate of [`plate_scene`] in water, with what its broadside drag law needs.
+struct Plate {
+    scene: Scene,
+    sim: Simulation,
+    water: Medium,
+    /// The model's drag and added mass of the piece.
+    piece: PieceFluid,
+    /// Width, m.
+    width_m: f64,
+    /// Volume, m³.
+    volume_m3: f64,
+    /// Mass, kg.
+    mass_kg: f64,
+    /// Gravity's magnitude, m/s².
+    g: f64,
+}
+
+fn plate(environment: &str) -> Plate {
+    let scene = Scene::from_yaml_str(&plate_scene(environment)).unwrap();
+    let sim = Simulation::from_scene(&scene).unwrap();
     let seg = &sim.body().segments[0];
     let (l, b, h) = (sim.mechanics().length_m[0], seg.width_m, seg.thickness_m);
     let water = Medium::water_20c();
-    let piece = PieceFluid::plate(&water, l, b, h);
-    let g = -scene.environment.gravity_m_per_s2[2];
+    Plate {
+        piece: PieceFluid::plate(&water, l, b, h),
+        width_m: b,
+        volume_m3: l * b * h,
+        mass_kg: seg.mass_kg,
+        g: -scene.environment.gravity_m_per_s2[2],
+        water,
+        scene,
+        sim,
+    }
+}
+
+/// The speed v > 0 at which k v + q v² = `force_n` (`q` the broadside quadratic drag).
+fn speed_under(k: f64, q: f64, force_n: f64) -> f64 {
+    (-k + (k * k + 4.0 * q * force_n).sqrt()) / (2.0 * q)
+}
+
+#[test]
+fn plate_settles_broadside_at_the_drag_terminal_velocity_without_overshoot() {
+    let Plate {
+        scene,
+        mut sim,
+        water,
+        piece,
+        width_m: b,
+        volume_m3,
+        mass_kg,
+        g,
+    } = plate("{medium: {kind: water}}");
     // Net weight (ρ_s − ρ_f) V g; the drag coefficients are the model's broadside ones.
-    let net = (seg.mass_kg - water.density_kg_per_m3 * l * b * h) * g;
+    let net = (mass_kg - water.density_kg_per_m3 * volume_m3) * g;
     let (c, q) = (
         piece.drag.linear_n_s_per_m.z,
         piece.drag.quadratic_n_s2_per_m2.z,
     );
-    let terminal = (-c + (c * c + 4.0 * q * net).sqrt()) / (2.0 * q);
+    let terminal = speed_under(c, q, net);
     let dt = sim.dt_s();
     let reynolds = water.density_kg_per_m3 * terminal * b / water.viscosity_pa_s;
     eprintln!(
@@ -47,9 +90,8 @@ fn plate_settles_broadside_at_the_drag_terminal_velocity_without_overshoot() {
     );
     // First step, from rest: (m + m_a) v₁/dt = F − c v₁ − q v₁², the added mass is
     // accelerated but not weighed.
-    let mass = seg.mass_kg + piece.added_mass_kg.z;
-    let k = c + mass / dt;
-    let first = (-k + (k * k + 4.0 * q * net).sqrt()) / (2.0 * q);
+    let mass = mass_kg + piece.added_mass_kg.z;
+    let first = speed_under(c + mass / dt, q, net);
     let mut z = sim.configuration().position_m[0].z;
     let mut previous = 0.0;
     let mut speeds = Vec::new();
@@ -228,23 +270,23 @@ fn leg_first_mode_in_water_matches_beam_theory_with_added_mass_and_drag() {
 
 #[test]
 fn half_microlitre_bubble_lifts_the_plate_at_its_terminal_velocity() {
-    let scene = Scene::from_yaml_str(&plate_scene(
-        "{medium: {kind: water}, bubble: {volume_ul: 0.5}}",
-    ))
-    .unwrap();
-    let mut sim = Simulation::from_scene(&scene).unwrap();
-    let seg = &sim.body().segments[0];
-    let (l, b, h) = (sim.mechanics().length_m[0], seg.width_m, seg.thickness_m);
-    let water = Medium::water_20c();
-    let piece = PieceFluid::plate(&water, l, b, h);
-    let g = -scene.environment.gravity_m_per_s2[2];
+    let Plate {
+        scene,
+        mut sim,
+        water,
+        piece,
+        volume_m3,
+        mass_kg,
+        g,
+        ..
+    } = plate("{medium: {kind: water}, bubble: {volume_ul: 0.5}}");
     // Lift ρ_f V_b g (4.894 µN, thesis §5.4 "≈ 5 µN") minus the net weight.
-    let up = water.density_kg_per_m3 * (0.5e-9 + l * b * h) * g - seg.mass_kg * g;
-    let (c, q) = (
+    let up = water.density_kg_per_m3 * (0.5e-9 + volume_m3) * g - mass_kg * g;
+    let terminal = speed_under(
         piece.drag.linear_n_s_per_m.z,
         piece.drag.quadratic_n_s2_per_m2.z,
+        up,
     );
-    let terminal = (-c + (c * c + 4.0 * q * up).sqrt()) / (2.0 * q);
     let dt = sim.dt_s();
     let mut z = sim.configuration().position_m[0].z;
     let mut speed = 0.0;

@@ -88,6 +88,22 @@ fn wait_for_flushes(child: &mut Child, find: impl Fn() -> Option<PathBuf>) -> Pa
     }
 }
 
+/// `gelsim run` of the walker for 600 s of sim time (minutes of wall time), recording
+/// to `file`, with `extra` arguments and stderr to `stderr`; returned once two flushes
+/// reached the file ([`wait_for_flushes`]).
+fn recording_walker(file: &Path, extra: &[&Path], stderr: Stdio) -> Child {
+    let mut child = gelsim()
+        .args(["run", WALKER, "--duration", "600", "--record"])
+        .arg(file)
+        .args(extra)
+        .stdout(Stdio::null())
+        .stderr(stderr)
+        .spawn()
+        .unwrap();
+    wait_for_flushes(&mut child, || Some(file.to_path_buf()));
+    child
+}
+
 /// Send `signal` (libc::SIGINT, ...) to `child`.
 fn send(child: &Child, signal: libc::c_int) {
     // SAFETY: kill(2) on our own child's pid; no memory is involved.
@@ -376,17 +392,10 @@ fn a_killed_recording_reads_up_to_its_last_flush() {
     let python = python_env::python_with(READERS);
     let dir = scratch("killed");
     let file = dir.join("killed.mcap");
-    let mut child = gelsim()
-        .args(["run", WALKER, "--duration", "600", "--record"])
-        .arg(&file)
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
-    // Wait until the run is under way and at least two flushes have reached the file,
-    // then kill it without warning.
+    // Once the run is under way and at least two flushes have reached the file, kill it
+    // without warning.
     let started = Instant::now();
-    wait_for_flushes(&mut child, || Some(file.clone()));
+    let mut child = recording_walker(&file, &[], Stdio::null());
     child.kill().unwrap(); // SIGKILL
     child.wait().unwrap();
 
@@ -522,16 +531,8 @@ fn sigint_finishes_a_run_recording() {
     let dir = scratch("sigint");
     let file = dir.join("run.mcap");
     let summary = dir.join("summary.json");
-    let mut child = gelsim()
-        .args(["run", WALKER, "--duration", "600", "--record"])
-        .arg(&file)
-        .arg("--out")
-        .arg(&summary)
-        .stdout(Stdio::null())
-        .stderr(File::create(dir.join("stderr.txt")).unwrap())
-        .spawn()
-        .unwrap();
-    wait_for_flushes(&mut child, || Some(file.clone()));
+    let stderr = File::create(dir.join("stderr.txt")).unwrap().into();
+    let child = recording_walker(&file, &[Path::new("--out"), &summary], stderr);
     let flushed = snapshot(&file, &dir);
     send(&child, libc::SIGINT);
     let status = process::finish(child, "gelsim run", Duration::from_secs(60));
@@ -651,14 +652,8 @@ fn a_full_disk_stops_the_run_and_keeps_what_was_flushed() {
     let python = python_env::python_with(READERS);
     let dir = scratch("full-run");
     let file = dir.join("run.mcap");
-    let mut child = gelsim()
-        .args(["run", WALKER, "--duration", "600", "--record"])
-        .arg(&file)
-        .stdout(Stdio::null())
-        .stderr(File::create(dir.join("stderr.txt")).unwrap())
-        .spawn()
-        .unwrap();
-    wait_for_flushes(&mut child, || Some(file.clone()));
+    let stderr = File::create(dir.join("stderr.txt")).unwrap().into();
+    let child = recording_walker(&file, &[], stderr);
     let flushed = snapshot(&file, &dir);
     limit_file_size(&child, std::fs::metadata(&flushed).unwrap().len());
     // The next flush (≤ 1 s of wall time) fails; 600 s of sim time would take minutes.

@@ -236,9 +236,7 @@ fn the_sp2_cross_lit_level_bends_then_flattens_within_900_s() {
     let mut sim = Simulation::from_scene(&scene).unwrap();
     let mut peaks = common::limb_bends(&sim);
     sim.run_until(900.0, |sim| {
-        for (peak, bend) in peaks.iter_mut().zip(common::limb_bends(sim)) {
-            *peak = peak.max(bend);
-        }
+        common::track_peak_bends(&mut peaks, sim);
     })
     .unwrap();
     let names: Vec<String> = sim.observe().limbs.iter().map(|l| l.name.clone()).collect();

@@ -80,18 +80,27 @@ fn types_serialise_as_ros2_cdr() {
     );
 }
 
-#[test]
-fn peer_exchanges_every_topic_with_a_stand_in_node() {
+/// What [`exchange`] ran: its scratch folder, the namespace and both JSON reports.
+struct Exchange {
+    dir: PathBuf,
+    ns: String,
+    peer: Value,
+    node: Value,
+}
+
+/// The stand-in node on domain `domain(offset)` under `/<tag>_<pid>` for `node_s`
+/// seconds, and from half a second later the peer for `peer_s` seconds with `peer_args`;
+/// both must succeed.
+fn exchange(tag: &str, offset: u32, node_s: &str, peer_s: &str, peer_args: &[&str]) -> Exchange {
     let python = python(&[CYCLONEDDS]);
-    let dir = scratch("exchange");
-    let domain = domain(1).to_string();
-    let ns = format!("/selftest_{}", std::process::id());
+    let dir = scratch(tag);
+    let domain = domain(offset).to_string();
+    let ns = format!("/{tag}_{}", std::process::id());
     let node_out = dir.join("node.json");
     let peer_out = dir.join("peer.json");
-
     let node = Command::new(&python)
         .arg(script("loopback_node.py"))
-        .args(["--domain", &domain, "--ns", &ns, "--seconds", "5"])
+        .args(["--domain", &domain, "--ns", &ns, "--seconds", node_s])
         .arg("--out")
         .arg(&node_out)
         .spawn()
@@ -99,8 +108,35 @@ fn peer_exchanges_every_topic_with_a_stand_in_node() {
     std::thread::sleep(Duration::from_millis(500));
     let peer = Command::new(&python)
         .arg(script("peer.py"))
-        .args(["--domain", &domain, "--ns", &ns, "--seconds", "3"])
-        .args([
+        .args(["--domain", &domain, "--ns", &ns, "--seconds", peer_s])
+        .args(peer_args)
+        .arg("--out")
+        .arg(&peer_out)
+        .spawn()
+        .unwrap();
+    wait(peer, "peer.py", Duration::from_secs(60));
+    wait(node, "loopback_node.py", Duration::from_secs(60));
+    Exchange {
+        peer: read_json(&peer_out),
+        node: read_json(&node_out),
+        dir,
+        ns,
+    }
+}
+
+#[test]
+fn peer_exchanges_every_topic_with_a_stand_in_node() {
+    let Exchange {
+        dir,
+        ns,
+        peer,
+        node,
+    } = exchange(
+        "selftest",
+        1,
+        "5",
+        "3",
+        &[
             "--field",
             r#"{"field": {"kind": "CONSTANT", "offset_t": [0, 0, 0.012]},
                 "program": [{"kind": "ROTATING", "duration_s": 2, "amplitude_t": 0.012,
@@ -111,16 +147,8 @@ fn peer_exchanges_every_topic_with_a_stand_in_node() {
             r#"{"source": "uv", "intensity_w_per_m2": 400, "direction": [0, 0, -1]}"#,
             "--magnetic-field",
             "0.001,-0.002,0.003",
-        ])
-        .arg("--out")
-        .arg(&peer_out)
-        .spawn()
-        .unwrap();
-    wait(peer, "peer.py", Duration::from_secs(60));
-    wait(node, "loopback_node.py", Duration::from_secs(60));
-
-    let peer = read_json(&peer_out);
-    let node = read_json(&node_out);
+        ],
+    );
     assert_eq!(peer["errors"], Value::Array(vec![]), "peer errors");
     assert_eq!(node["errors"], Value::Array(vec![]), "node errors");
 
@@ -202,36 +230,27 @@ fn peer_exchanges_every_topic_with_a_stand_in_node() {
 
 #[test]
 fn peer_sends_malformed_samples() {
-    let python = python(&[CYCLONEDDS]);
-    let dir = scratch("malformed");
-    let domain = domain(2).to_string();
-    let ns = format!("/malformed_{}", std::process::id());
-    let node_out = dir.join("node.json");
-    let peer_out = dir.join("peer.json");
-
-    let node = Command::new(&python)
-        .arg(script("loopback_node.py"))
-        .args(["--domain", &domain, "--ns", &ns, "--seconds", "3"])
-        .arg("--out")
-        .arg(&node_out)
-        .spawn()
-        .unwrap();
-    std::thread::sleep(Duration::from_millis(500));
-    let peer = Command::new(&python)
-        .arg(script("peer.py"))
-        .args(["--domain", &domain, "--ns", &ns, "--seconds", "1.5"])
-        .args(["--truncated-field", "--raw-bytes", "field:deadbeef01"])
-        // Well-formed, absurd values (Python's json takes NaN and Infinity).
-        .args(["--light", r#"{"source": "uv", "intensity_w_per_m2": NaN}"#])
-        .args(["--magnetic-field", "inf,0,1e300"])
-        .arg("--out")
-        .arg(&peer_out)
-        .spawn()
-        .unwrap();
-    wait(peer, "peer.py", Duration::from_secs(60));
-    wait(node, "loopback_node.py", Duration::from_secs(60));
-
-    let peer = read_json(&peer_out);
+    let Exchange {
+        dir,
+        ns,
+        peer,
+        node,
+    } = exchange(
+        "malformed",
+        2,
+        "3",
+        "1.5",
+        &[
+            "--truncated-field",
+            "--raw-bytes",
+            "field:deadbeef01",
+            // Well-formed, absurd values (Python's json takes NaN and Infinity).
+            "--light",
+            r#"{"source": "uv", "intensity_w_per_m2": NaN}"#,
+            "--magnetic-field",
+            "inf,0,1e300",
+        ],
+    );
     let field = peer["published"][format!("rt{ns}/field")]
         .as_array()
         .expect("two things published on the field topic")
@@ -248,7 +267,6 @@ fn peer_sends_malformed_samples() {
     // The non-finite values went out, and are recorded as null.
     let light = &peer["published"][format!("rt{ns}/light")]["sample"];
     assert!(light["intensity_w_per_m2"].is_null());
-    let node = read_json(&node_out);
     let got = &node["topics"][format!("rt{ns}/light")]["samples"][0]["data"];
     assert!(got["intensity_w_per_m2"].is_null(), "{got}");
     let got = &node["topics"][format!("rt{ns}/magnetic_field")]["samples"][0]["data"];

@@ -290,9 +290,7 @@ fn sp2_hour() -> Sp2Hour {
     let mut late_headings = (f64::INFINITY, f64::NEG_INFINITY);
     for mark in marks {
         sim.run_until(mark, |sim| {
-            for (peak, bend) in peaks.iter_mut().zip(common::limb_bends(sim)) {
-                *peak = peak.max(bend);
-            }
+            common::track_peak_bends(&mut peaks, sim);
             if sim.time_s() > marks[1] {
                 let raw = sim.observe().heading_rad;
                 let unwrapped =

@@ -270,3 +270,10 @@ pub fn limb_bends(sim: &gelsim::sim::Simulation) -> Vec<f64> {
         .map(|l| l.bend_curvature_per_m.abs())
         .collect()
 }
+
+/// Raise each of `peaks` to its limb's bend now ([`limb_bends`]), 1/m.
+pub fn track_peak_bends(peaks: &mut [f64], sim: &gelsim::sim::Simulation) {
+    for (peak, bend) in peaks.iter_mut().zip(limb_bends(sim)) {
+        *peak = peak.max(bend);
+    }
+}
