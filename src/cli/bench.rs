@@ -2,7 +2,7 @@
 //! plot in the output folder).
 
 use crate::bench::{self, Grid, Report, Run, plot};
-use crate::scene::Scene;
+use crate::scene::{Scene, SceneSource};
 use crate::sim::Simulation;
 use std::error::Error;
 use std::fmt::Write as _;
@@ -27,7 +27,7 @@ pub struct GridArgs {
 /// `within_percent` of the reference, write `<stem>.csv`, `<stem>.md` and `<stem>.svg`
 /// into `out_dir`.
 pub fn bench(
-    path: &Path,
+    source: &SceneSource,
     args: GridArgs,
     within_percent: f64,
     out_dir: &Path,
@@ -35,7 +35,8 @@ pub fn bench(
     if !(within_percent.is_finite() && within_percent > 0.0) {
         return Err(format!("--within = {within_percent}: must be a positive percentage").into());
     }
-    let scene = Scene::load(path)?;
+    let scene = source.load()?;
+    let path = source.path.as_path();
     let has_chemistry = Simulation::from_scene(&scene)?
         .submodels()
         .photochemistry
@@ -85,7 +86,16 @@ pub fn bench(
             run.real_time_factor()
         );
     })?;
-    let markdown = table(&report) + &fastest_within(&report, within_percent);
+    let changed = if source.overrides.is_empty() {
+        String::new()
+    } else {
+        format!(
+            "Scene {} changed by {}.\n\n",
+            path.display(),
+            source.changes()
+        )
+    };
+    let markdown = changed + &table(&report) + &fastest_within(&report, within_percent);
     print!("{markdown}");
     std::fs::create_dir_all(out_dir)
         .map_err(|e| format!("cannot create {}: {e}", out_dir.display()))?;

@@ -11,8 +11,9 @@ mod serve;
 mod trace;
 
 use crate::ros::node::{IpcConfig, RecordTo};
+use crate::scene::{Override, SceneSource};
 use crate::view;
-use clap::{Parser, Subcommand};
+use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -24,12 +25,35 @@ pub struct Cli {
     command: Command,
 }
 
+/// `--set KEY=VALUE`, for the commands that load scenes.
+#[derive(Debug, Args)]
+struct Changes {
+    /// Change one key of the scene before it is validated: KEY is a dotted path of keys
+    /// and list indices (solver.dt_s, lights[0].intensity_mw_per_cm2), VALUE any YAML
+    /// (0.008, [0, 0, 1], '{kind: water}'). Repeatable, applied in order (to every scene
+    /// given).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    set: Vec<Override>,
+}
+
+impl Changes {
+    /// The scene file `path` with these changes.
+    fn to(&self, path: PathBuf) -> SceneSource {
+        SceneSource {
+            path,
+            overrides: self.set.clone(),
+        }
+    }
+}
+
 #[derive(Debug, Subcommand)]
 enum Command {
     /// Run a scene headless and print a summary.
     Run {
         /// Scene file (YAML), e.g. launch_configs/strip_lit.yaml.
         scene: PathBuf,
+        #[command(flatten)]
+        changes: Changes,
         /// Sim time to run, s (default: the scene's duration_s).
         #[arg(long)]
         duration: Option<f64>,
@@ -69,6 +93,8 @@ enum Command {
         /// Scene files (YAML), one robot each.
         #[arg(required = true)]
         scenes: Vec<PathBuf>,
+        #[command(flatten)]
+        changes: Changes,
         /// Namespace of each robot, in scene order (default: /<scene file stem>).
         #[arg(long = "namespace")]
         namespaces: Vec<String>,
@@ -145,6 +171,8 @@ enum Command {
     Serve {
         /// Scene file (YAML).
         scene: PathBuf,
+        #[command(flatten)]
+        changes: Changes,
         /// First part of every service name.
         #[arg(long, default_value = "gelsim")]
         prefix: String,
@@ -161,6 +189,8 @@ enum Command {
     Bench {
         /// Scene file (YAML).
         scene: PathBuf,
+        #[command(flatten)]
+        changes: Changes,
         /// Sim time of every run, s (default: the scene's duration_s).
         #[arg(long)]
         duration: Option<f64>,
@@ -188,6 +218,8 @@ enum Command {
     Check {
         /// Scene file (YAML).
         scene: PathBuf,
+        #[command(flatten)]
+        changes: Changes,
     },
 }
 
@@ -198,6 +230,7 @@ pub fn main() -> ExitCode {
     let result = match cli.command {
         Command::Run {
             scene,
+            changes,
             duration,
             out,
             trace,
@@ -208,7 +241,7 @@ pub fn main() -> ExitCode {
             rerun_connect,
             rerun_save,
         } => run::run(
-            &scene,
+            &changes.to(scene),
             duration,
             out.as_deref(),
             trace.as_deref().map(|p| (p, trace_interval)),
@@ -217,7 +250,7 @@ pub fn main() -> ExitCode {
             (rerun || rerun_connect.is_some() || rerun_save.is_some())
                 .then(|| view::Sink::from_choice(rerun_save, rerun_connect)),
         ),
-        Command::Check { scene } => run::check(&scene),
+        Command::Check { scene, changes } => run::check(&changes.to(scene)),
         Command::Replay {
             file,
             rrd,
@@ -226,12 +259,19 @@ pub fn main() -> ExitCode {
         } => replay::replay(&file, &view::Sink::from_choice(rrd, connect)),
         Command::Serve {
             scene,
+            changes,
             prefix,
             namespace,
             max_snapshots,
-        } => serve::serve(&scene, &prefix, namespace.as_deref(), max_snapshots),
+        } => serve::serve(
+            &changes.to(scene),
+            &prefix,
+            namespace.as_deref(),
+            max_snapshots,
+        ),
         Command::Bench {
             scene,
+            changes,
             duration,
             dt,
             segments,
@@ -240,7 +280,7 @@ pub fn main() -> ExitCode {
             within,
             out_dir,
         } => bench::bench(
-            &scene,
+            &changes.to(scene),
             bench::GridArgs {
                 duration_s: duration,
                 dt_s: dt,
@@ -256,6 +296,7 @@ pub fn main() -> ExitCode {
         }
         Command::Node {
             scenes,
+            changes,
             namespaces,
             rate,
             ipc,
@@ -269,7 +310,10 @@ pub fn main() -> ExitCode {
             record_dir,
             no_record,
         } => node::node(
-            &scenes,
+            &scenes
+                .into_iter()
+                .map(|path| changes.to(path))
+                .collect::<Vec<_>>(),
             &namespaces,
             &rate,
             ipc.then_some(IpcConfig {

@@ -1,9 +1,8 @@
 //! `gelsim node`: parse the options, load the scenes, run the ROS 2 node.
 
 use crate::ros::node::{IpcConfig, NodeConfig, Pacing, PublishRates, RecordTo, run};
-use crate::scene::Scene;
+use crate::scene::{Scene, SceneSource};
 use std::error::Error;
-use std::path::PathBuf;
 
 fn pacing(rate: &str) -> Result<Pacing, String> {
     match rate {
@@ -31,7 +30,7 @@ fn rate_hz(name: &str, hz: f64) -> Result<f64, String> {
 /// Load every scene (all are checked before anything runs) and run the node.
 #[allow(clippy::too_many_arguments)]
 pub fn node(
-    scenes: &[PathBuf],
+    scenes: &[SceneSource],
     namespaces: &[String],
     rate: &str,
     ipc: Option<IpcConfig>,
@@ -55,8 +54,9 @@ pub fn node(
         return Err(format!("--duration = {d}: must be a positive number of seconds").into());
     }
     let mut robots = Vec::with_capacity(scenes.len());
-    for (i, path) in scenes.iter().enumerate() {
-        let scene = Scene::load(path)?;
+    for (i, source) in scenes.iter().enumerate() {
+        let scene = source.load()?;
+        let path = &source.path;
         let ns = match namespaces.get(i) {
             Some(ns) => format!("/{}", ns.trim_matches('/')),
             None => format!(

@@ -3,7 +3,7 @@
 use super::progress::Progress;
 use super::trace::Trace;
 use crate::record::{self, Rates, RecordSummary, RobotRecording};
-use crate::scene::Scene;
+use crate::scene::{Scene, SceneSource};
 use crate::sim::observation::Observation;
 use crate::sim::submodels::SubModels;
 use crate::sim::{Simulation, SolverHealth};
@@ -20,6 +20,9 @@ use std::time::Instant;
 pub struct Summary {
     /// Scene name.
     pub scene: String,
+    /// The `--set` changes made to the scene file, as given.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub scene_changes: Vec<String>,
     /// Sim time run, s.
     pub sim_time_s: f64,
     /// Wall-clock time of the run, s.
@@ -41,16 +44,21 @@ pub struct Summary {
     pub recording: Option<RecordSummary>,
 }
 
-fn load(path: &Path) -> Result<(Scene, Simulation), Box<dyn Error>> {
-    let scene = Scene::load(path)?;
+fn load(source: &SceneSource) -> Result<(Scene, Simulation), Box<dyn Error>> {
+    let scene = source.load()?;
     let sim = Simulation::from_scene(&scene)?;
     Ok((scene, sim))
 }
 
 /// Validate and report sub-models.
-pub fn check(path: &Path) -> Result<(), Box<dyn Error>> {
-    let (scene, sim) = load(path)?;
-    println!("{}: valid scene \"{}\"", path.display(), scene.name);
+pub fn check(source: &SceneSource) -> Result<(), Box<dyn Error>> {
+    let (scene, sim) = load(source)?;
+    println!(
+        "{}: valid scene \"{}\"{}",
+        source.path.display(),
+        scene.name,
+        changed_by(source)
+    );
     println!(
         "  {} pieces, {} joints, dt {} s ({}), duration {} s",
         sim.body().segments.len(),
@@ -78,7 +86,7 @@ fn run_namespace(path: &Path) -> String {
 /// MCAP path, `record_hz` = state-topic rate of the recording and the live view (Hz of
 /// sim time), `live` = where a live Rerun view goes.
 pub fn run(
-    path: &Path,
+    source: &SceneSource,
     duration: Option<f64>,
     out: Option<&Path>,
     trace: Option<(&Path, f64)>,
@@ -86,7 +94,8 @@ pub fn run(
     record_hz: f64,
     live: Option<view::Sink>,
 ) -> Result<(), Box<dyn Error>> {
-    let (scene, mut sim) = load(path)?;
+    let (scene, mut sim) = load(source)?;
+    let path = source.path.as_path();
     let duration_s = duration.unwrap_or(scene.duration_s);
     if !(duration_s.is_finite() && duration_s > 0.0) {
         return Err(
@@ -101,7 +110,7 @@ pub fn run(
     // The recording file is created before anything runs: an unwritable path fails now.
     let (recorder, robot) = match record {
         Some(file) => {
-            let (rec, robot) = record::start_run(file, &scene, path, &sim, &ns, &rates)?;
+            let (rec, robot) = record::start_run(file, &scene, source, &sim, &ns, &rates)?;
             (Some(rec), Some(robot))
         }
         None => (None, None),
@@ -130,8 +139,9 @@ pub fn run(
         ctrlc::set_handler(move || stop.store(true, Ordering::SeqCst))?;
     }
     eprintln!(
-        "scene \"{}\": {duration_s} s of sim time, dt {} s ({}); sub-models:",
+        "scene \"{}\"{}: {duration_s} s of sim time, dt {} s ({}); sub-models:",
         scene.name,
+        changed_by(source),
         sim.dt_s(),
         sim.scheme_description()
     );
@@ -194,6 +204,7 @@ pub fn run(
     let wall = started.elapsed().as_secs_f64();
     let summary = Summary {
         scene: scene.name.clone(),
+        scene_changes: source.overrides.iter().map(|o| o.to_string()).collect(),
         sim_time_s: sim.time_s(),
         wall_time_s: wall,
         real_time_factor: sim.time_s() / wall.max(1e-9),
@@ -212,6 +223,15 @@ pub fn run(
         println!("summary written to {}", out.display());
     }
     Ok(())
+}
+
+/// `" (changed by --set …)"` when `source` changes its file, else empty.
+pub(super) fn changed_by(source: &SceneSource) -> String {
+    if source.overrides.is_empty() {
+        String::new()
+    } else {
+        format!(" (changed by {})", source.changes())
+    }
 }
 
 fn print_summary(s: &Summary) {

@@ -1,27 +1,27 @@
 //! `gelsim serve`: load a scene and serve it in lockstep over iceoryx2.
 
 use crate::ipc::{Server, ServiceNames};
-use crate::scene::Scene;
+use crate::scene::SceneSource;
 use crate::sim::Simulation;
 use crate::sim::lockstep::LocalSim;
 use crate::sim::submodels::Drive;
 use std::error::Error;
 use std::io::Write;
-use std::path::Path;
 
-/// Serve `scene` under `<prefix>/<namespace>` (default namespace: the scene file stem)
-/// until SIGINT or SIGTERM.
+/// Serve `source`'s scene under `<prefix>/<namespace>` (default namespace: the scene
+/// file stem) until SIGINT or SIGTERM.
 pub fn serve(
-    scene: &Path,
+    source: &SceneSource,
     prefix: &str,
     namespace: Option<&str>,
     max_snapshots: usize,
 ) -> Result<(), Box<dyn Error>> {
-    let loaded = Scene::load(scene)?;
+    let loaded = source.load()?;
     let sim = Simulation::from_scene_for(&loaded, Drive::Commanded)?;
     let namespace = match namespace {
         Some(ns) => ns.to_string(),
-        None => scene
+        None => source
+            .path
             .file_stem()
             .map_or("robot".into(), |s| s.to_string_lossy().into_owned()),
     };

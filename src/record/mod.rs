@@ -22,9 +22,10 @@
 //! `<ns>/applied_field`, so the `<ns>/magnetic_field` command input and the observed
 //! field stay apart. Rates are in sim time; log time = publish time = sim time, ns.
 //!
-//! Metadata record `gelsim`: version, scene name and file, MD5 of the normalised scene
-//! YAML, active sub-models (and every decision with its reason), solver settings, rates.
-//! Attachment `scene.yaml`: the scene file as given.
+//! Metadata record `gelsim`: version, scene name and file (and its `--set` changes), MD5
+//! of the normalised scene YAML, active sub-models (and every decision with its reason),
+//! solver settings, rates. Attachment `scene.yaml`: the scene file as given, or as
+//! changed by `--set` ([`SceneSource::text`]).
 
 pub mod read;
 pub mod resim;
@@ -38,7 +39,7 @@ use crate::ros::messages::{
     DiagnosticArray, DiagnosticStatus, KeyValue, RosMessage, TFMessage, TransformStamped,
 };
 use crate::ros::node::WORLD_FRAME;
-use crate::scene::Scene;
+use crate::scene::{Scene, SceneSource};
 use crate::sim::Simulation;
 use crate::sim::schedule::Every;
 pub use sink::MessageSink;
@@ -371,25 +372,30 @@ pub fn outcome_message(
     }
 }
 
-/// Open `path` for a run of `scene` (as read from `scene_file`) in namespace `ns`: the
+/// Open `path` for a run of `scene` (as loaded from `source`) in namespace `ns`: the
 /// file is created, the scene is attached as `scene.yaml` and the `gelsim` metadata
 /// written, the robot's topics declared, and all of it flushed (so an unwritable path or
 /// a full disk fails here, before anything runs).
 pub fn start_run(
     path: &Path,
     scene: &Scene,
-    scene_file: &Path,
+    source: &SceneSource,
     sim: &Simulation,
     ns: &str,
     rates: &Rates,
 ) -> Result<(Recorder, RobotRecording), RecordError> {
     let mut rec = Recorder::create(path)?;
-    let text = std::fs::read(scene_file).unwrap_or_else(|_| scene.to_yaml().into_bytes());
-    rec.attach("scene.yaml", "application/yaml", sim.time_s(), &text)?;
-    rec.metadata(
-        "gelsim",
-        run_metadata(scene, Some(scene_file), sim, ns, rates),
+    rec.attach(
+        "scene.yaml",
+        "application/yaml",
+        sim.time_s(),
+        &source.text(scene),
     )?;
+    let mut metadata = run_metadata(scene, Some(&source.path), sim, ns, rates);
+    if !source.overrides.is_empty() {
+        metadata.insert("scene_changes".into(), source.changes());
+    }
+    rec.metadata("gelsim", metadata)?;
     let robot = RobotRecording::new(&mut rec, ns, rates)?;
     rec.flush()?;
     Ok((rec, robot))

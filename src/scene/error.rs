@@ -31,6 +31,15 @@ pub enum SceneError {
         /// A suggestion, e.g. the key with the expected unit.
         hint: Option<String>,
     },
+    /// A `--set KEY=VALUE` change could not be applied to the scene's YAML (its message
+    /// names the change and why).
+    #[error("{}{message}", in_file(.file))]
+    Override {
+        /// The scene file, when loaded from one.
+        file: Option<PathBuf>,
+        /// What failed.
+        message: String,
+    },
     /// The scene parses but values are out of range or inconsistent; every problem found is
     /// listed, not just the first.
     #[error("{}{}", in_file(.file), ViolationList(.violations))]
@@ -54,10 +63,22 @@ impl SceneError {
     /// Attach the file the scene text came from.
     pub(crate) fn in_file(mut self, path: &Path) -> Self {
         match &mut self {
-            SceneError::Syntax { file, .. } | SceneError::Invalid { file, .. } => {
+            SceneError::Syntax { file, .. }
+            | SceneError::Override { file, .. }
+            | SceneError::Invalid { file, .. } => {
                 *file = Some(path.to_path_buf());
             }
             SceneError::Io { .. } => {}
+        }
+        self
+    }
+
+    /// A syntax error found in the scene as `overrides` changed it: says so (its position
+    /// is then unknown).
+    pub(crate) fn after(mut self, overrides: &[super::Override]) -> Self {
+        if let SceneError::Syntax { message, .. } = &mut self {
+            let changes: Vec<String> = overrides.iter().map(|o| format!("--set {o}")).collect();
+            message.push_str(&format!(", in the scene changed by {}", changes.join(" ")));
         }
         self
     }

@@ -14,8 +14,10 @@ mod hints;
 mod initial;
 mod light;
 mod material;
+mod overrides;
 mod robot;
 mod solver;
+mod source;
 mod surroundings;
 mod tagged;
 mod validate;
@@ -33,8 +35,10 @@ pub use fluid::{BubbleSpec, CustomMedium, M3_PER_MICROLITRE, MediumSpec};
 pub use initial::Initial;
 pub use light::{Light, Spot, W_PER_M2_PER_MW_PER_CM2};
 pub use material::MaterialSpec;
+pub use overrides::Override;
 pub use robot::{Clamp, Magnetization, Robot, Strip, Walker};
 pub use solver::{Integrator, Solver};
+pub use source::SceneSource;
 pub use surroundings::{BoxObstacle, Floor};
 
 use crate::model::constants::STANDARD_GRAVITY_M_PER_S2;
@@ -166,18 +170,57 @@ impl Scene {
     /// assert_eq!(ok.material().name, "sp1");
     /// ```
     pub fn from_yaml_str(text: &str) -> Result<Scene, SceneError> {
-        let mut scene: Scene = serde_norway::from_str(text).map_err(|e| SceneError::syntax(&e))?;
+        Scene::from_yaml_str_with(text, &[])
+    }
+
+    /// [`Scene::from_yaml_str`] with `overrides` applied to the YAML first, in order
+    /// (`--set`); the result is validated as a whole.
+    ///
+    /// ```
+    /// use gelsim::scene::{Override, Scene};
+    /// let text = "name: demo\nduration_s: 10\nmaterial: {preset: sp1}\n\
+    ///             robot: {kind: strip, length_m: 0.03, width_m: 0.005, \
+    ///                     thickness_m: 0.0005, segments: 20}\n";
+    /// let finer: Override = "robot.segments=40".parse().unwrap();
+    /// assert_eq!(Scene::from_yaml_str_with(text, &[finer]).unwrap().robot.piece_count(), 40);
+    /// let none: Override = "robot.segments=0".parse().unwrap();
+    /// let err = Scene::from_yaml_str_with(text, &[none]).unwrap_err();
+    /// assert_eq!(err.to_string(), "robot.segments = 0: must be an integer in [1, 2000]");
+    /// ```
+    pub fn from_yaml_str_with(text: &str, overrides: &[Override]) -> Result<Scene, SceneError> {
+        let mut scene: Scene = if overrides.is_empty() {
+            serde_norway::from_str(text).map_err(|e| SceneError::syntax(&e))?
+        } else {
+            let mut document: serde_norway::Value =
+                serde_norway::from_str(text).map_err(|e| SceneError::syntax(&e))?;
+            for change in overrides {
+                change
+                    .apply(&mut document)
+                    .map_err(|message| SceneError::Override {
+                        file: None,
+                        message,
+                    })?;
+            }
+            serde_norway::from_value(document)
+                .map_err(|e| SceneError::syntax(&e).after(overrides))?
+        };
         scene.validate()?;
         Ok(scene)
     }
 
     /// Read, parse and validate a scene file; errors name the path.
     pub fn load(path: &Path) -> Result<Scene, SceneError> {
+        Scene::load_with(path, &[])
+    }
+
+    /// [`Scene::load`] with `overrides` applied as [`Scene::from_yaml_str_with`] does
+    /// (see also [`SceneSource`]).
+    pub fn load_with(path: &Path, overrides: &[Override]) -> Result<Scene, SceneError> {
         let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io {
             path: path.to_path_buf(),
             source,
         })?;
-        Scene::from_yaml_str(&text).map_err(|e| e.in_file(path))
+        Scene::from_yaml_str_with(&text, overrides).map_err(|e| e.in_file(path))
     }
 
     /// The scene as YAML (normalised: W/m², unit vectors, defaults written out).

@@ -1,0 +1,197 @@
+//! `--set KEY=VALUE`: a change to a scene's YAML before it is parsed and validated, so a
+//! sweep can vary any key of a shipped scene without copying the file.
+
+use std::fmt;
+use std::str::FromStr;
+
+use serde_norway::{Mapping, Value};
+
+/// One change: KEY is a dotted path of mapping keys and list indices
+/// (`solver.dt_s`, `lights[0].intensity_mw_per_cm2`), VALUE any YAML (`0.008`,
+/// `[0, 0, 1]`, `{kind: water}`). Missing mapping keys are added (the schema then says
+/// whether they exist); list indices must be inside the list.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Override {
+    /// As given, for messages and records.
+    text: String,
+    path: Vec<Step>,
+    value: Value,
+}
+
+/// One step of a KEY path.
+#[derive(Debug, Clone, PartialEq)]
+enum Step {
+    Key(String),
+    Index(usize),
+}
+
+impl fmt::Display for Step {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Step::Key(k) => write!(f, ".{k}"),
+            Step::Index(i) => write!(f, "[{i}]"),
+        }
+    }
+}
+
+impl fmt::Display for Override {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.text)
+    }
+}
+
+impl FromStr for Override {
+    type Err = String;
+
+    /// Errors say what is wrong with `text` (the caller names the flag and the text).
+    fn from_str(text: &str) -> Result<Self, String> {
+        let bad = |why: &str| why.to_string();
+        let (key, value) = text
+            .split_once('=')
+            .ok_or_else(|| bad("expected KEY=VALUE, e.g. solver.dt_s=0.008"))?;
+        let mut path = Vec::new();
+        for part in key.trim().split('.') {
+            let (name, mut indices) = part.split_at(part.find('[').unwrap_or(part.len()));
+            if name.is_empty() {
+                return Err(bad(
+                    "every part of KEY needs a name, as in lights[0].intensity_mw_per_cm2",
+                ));
+            }
+            path.push(Step::Key(name.to_string()));
+            while !indices.is_empty() {
+                let index = indices
+                    .strip_prefix('[')
+                    .and_then(|s| s.split_once(']'))
+                    .and_then(|(i, rest)| Some((i.parse::<usize>().ok()?, rest)));
+                let Some((index, rest)) = index else {
+                    return Err(bad(
+                        "a list index is a whole number in brackets, as in lights[0]",
+                    ));
+                };
+                path.push(Step::Index(index));
+                indices = rest;
+            }
+        }
+        let value =
+            serde_norway::from_str(value).map_err(|e| bad(&format!("VALUE is not YAML: {e}")))?;
+        Ok(Override {
+            text: text.to_string(),
+            path,
+            value,
+        })
+    }
+}
+
+impl Override {
+    /// Apply to a scene's YAML document.
+    pub(crate) fn apply(&self, document: &mut Value) -> Result<(), String> {
+        let mut node = document;
+        for (depth, step) in self.path.iter().enumerate() {
+            let here = || {
+                let mut at = String::new();
+                for s in &self.path[..depth] {
+                    at.push_str(&s.to_string());
+                }
+                at.trim_start_matches('.').to_string()
+            };
+            let fail = |why: String| format!("--set {}: {why}", self.text);
+            node = match step {
+                Step::Key(key) => {
+                    if node.is_null() {
+                        *node = Value::Mapping(Mapping::new());
+                    }
+                    let Some(map) = node.as_mapping_mut() else {
+                        return Err(fail(format!("{} is not a mapping of keys", here())));
+                    };
+                    map.entry(Value::String(key.clone())).or_insert(Value::Null)
+                }
+                Step::Index(index) => {
+                    let Some(list) = node.as_sequence_mut() else {
+                        return Err(fail(format!("{} is not a list", here())));
+                    };
+                    let last = list.len().checked_sub(1);
+                    list.get_mut(*index).ok_or_else(|| {
+                        fail(match last {
+                            None => format!("{} is an empty list", here()),
+                            Some(last) => {
+                                format!("{} has no index {index} (indices 0 to {last})", here())
+                            }
+                        })
+                    })?
+                }
+            };
+        }
+        *node = self.value.clone();
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn applied(document: &str, change: &str) -> Result<String, String> {
+        let mut doc: Value = serde_norway::from_str(document).unwrap();
+        change.parse::<Override>()?.apply(&mut doc)?;
+        Ok(serde_norway::to_string(&doc).unwrap())
+    }
+
+    #[test]
+    fn keys_and_indices_reach_into_mappings_and_lists() {
+        let doc = "solver: {dt_s: 0.004}\nlights: [{name: a, i: 1}, {name: b, i: 2}]\n";
+        assert_eq!(
+            applied(doc, "solver.dt_s=0.008").unwrap(),
+            "solver:\n  dt_s: 0.008\nlights:\n- name: a\n  i: 1\n- name: b\n  i: 2\n"
+        );
+        assert!(
+            applied(doc, "lights[1].i=5")
+                .unwrap()
+                .contains("- name: b\n  i: 5\n")
+        );
+        // A missing key is added, a whole value replaced by any YAML.
+        assert!(
+            applied(doc, "environment.medium={kind: water}")
+                .unwrap()
+                .ends_with("environment:\n  medium:\n    kind: water\n")
+        );
+        assert!(
+            applied(doc, " solver.dt_s = [1, 2]")
+                .unwrap()
+                .starts_with("solver:\n  dt_s:\n  - 1\n  - 2\n")
+        );
+    }
+
+    #[test]
+    fn a_bad_change_names_itself_and_the_part_that_failed() {
+        let doc = "solver: {dt_s: 0.004}\nlights: [{name: a}]\n";
+        assert_eq!(
+            applied(doc, "solver.dt_s").unwrap_err(),
+            "expected KEY=VALUE, e.g. solver.dt_s=0.008"
+        );
+        assert_eq!(
+            applied(doc, "lights[2].name=b").unwrap_err(),
+            "--set lights[2].name=b: lights has no index 2 (indices 0 to 0)"
+        );
+        assert_eq!(
+            applied(doc, "solver.dt_s.x=1").unwrap_err(),
+            "--set solver.dt_s.x=1: solver.dt_s is not a mapping of keys"
+        );
+        assert_eq!(
+            applied(doc, "solver[0]=1").unwrap_err(),
+            "--set solver[0]=1: solver is not a list"
+        );
+        assert_eq!(
+            applied(doc, "lights[x].name=b").unwrap_err(),
+            "a list index is a whole number in brackets, as in lights[0]"
+        );
+        assert_eq!(
+            applied(doc, "solver..dt_s=1").unwrap_err(),
+            "every part of KEY needs a name, as in lights[0].intensity_mw_per_cm2"
+        );
+        assert!(
+            applied(doc, "solver.dt_s=[1")
+                .unwrap_err()
+                .starts_with("VALUE is not YAML: ")
+        );
+    }
+}
