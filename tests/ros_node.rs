@@ -50,7 +50,10 @@ fn peer(python: &Path, domain: u32, ns: &str, args: &[&str], out: &Path) -> Chil
     Command::new(python)
         .arg(Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/ros_peer/peer.py"))
         .args(["--domain", &domain.to_string(), "--ns", ns])
-        .args(["--seconds", &(SIM_S / RATE + 4.0).to_string()])
+        // Until the node's last samples, however long its start takes on a loaded
+        // machine (the paced run itself takes SIM_S / RATE of wall time).
+        .args(["--seconds", &(SIM_S / RATE + 60.0).to_string()])
+        .args(["--until-stamp", &(SIM_S - 0.1).to_string()])
         .args(args)
         .arg("--out")
         .arg(out)

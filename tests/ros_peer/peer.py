@@ -391,6 +391,8 @@ def run(args) -> dict:
     next_write = 0.0
     done_publishing = not commands
     deadline = args.seconds
+    # The latest sim-time stamp received on any topic, for --until-stamp.
+    latest_stamp = float("-inf")
     while True:
         now = time.monotonic() - start
         if not done_publishing and now >= next_write:
@@ -419,16 +421,20 @@ def run(args) -> dict:
                 info = getattr(sample, "sample_info", None)
                 if info is not None and not info.valid_data:
                     continue
+                stamp = stamp_seconds(sample)
+                if stamp is not None:
+                    latest_stamp = max(latest_stamp, stamp)
                 entry["samples"].append(
                     {
                         "t_recv_s": now,
                         "source_timestamp_ns": info.source_timestamp if info is not None else None,
-                        "stamp_s": stamp_seconds(sample),
+                        "stamp_s": stamp,
                         "data": to_jsonable(sample),
                     }
                 )
                 entry["count"] += 1
-        if now >= deadline and done_publishing:
+        reached = args.until_stamp is not None and latest_stamp >= args.until_stamp
+        if (now >= deadline or reached) and done_publishing:
             break
         time.sleep(0.01)
 
@@ -453,6 +459,9 @@ def parse_args(argv=None):
     parser.add_argument("--domain", type=int, required=True, help="DDS domain id (0..232)")
     parser.add_argument("--ns", default="", help="node namespace, e.g. /walker1")
     parser.add_argument("--seconds", type=float, required=True, help="how long to listen")
+    parser.add_argument("--until-stamp", type=float,
+                        help="stop listening earlier, once a sample stamped at this sim time "
+                             "or later has arrived, s")
     parser.add_argument("--field", help="FieldCommand as JSON")
     parser.add_argument("--light", help="LightCommand as JSON")
     parser.add_argument("--magnetic-field", help="MagneticField x,y,z in T")
