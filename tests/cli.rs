@@ -340,3 +340,66 @@ fn bench_measures_against_the_reference_it_is_given() {
         "{stderr}"
     );
 }
+
+/// `--trace` writes one row per interval from t = 0, with every limb's tip after the
+/// shared columns.
+#[test]
+fn trace_has_a_row_per_interval_and_each_limbs_tip() {
+    let dir = std::env::temp_dir().join(format!("gelsim-cli-trace-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (trace, summary) = (dir.join("trace.csv"), dir.join("summary.json"));
+    let result = gelsim()
+        .args([
+            "run",
+            "launch_configs/walker_floor_lit.yaml",
+            "--duration",
+            "0.2",
+        ])
+        .args(["--trace-interval", "0.05", "--trace"])
+        .arg(&trace)
+        .arg("--out")
+        .arg(&summary)
+        .output()
+        .unwrap();
+    assert!(
+        result.status.success(),
+        "{}",
+        String::from_utf8_lossy(&result.stderr)
+    );
+    let text = std::fs::read_to_string(&trace).unwrap();
+    let rows: Vec<Vec<&str>> = text.lines().map(|l| l.split(',').collect()).collect();
+    let header = &rows[0];
+    assert_eq!(header[0], "time_s");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&summary).unwrap()).unwrap();
+    let limbs = json["final_state"]["limbs"].as_array().unwrap();
+    assert_eq!(limbs.len(), 4);
+    // Five rows, each at the first 4 ms step at or after 0, 0.05, ..., 0.2 s (to the
+    // rounding of the summed steps), each as wide as the header.
+    let times: Vec<f64> = rows[1..].iter().map(|r| r[0].parse().unwrap()).collect();
+    assert_eq!(times.len(), 5, "{text}");
+    for (t, due) in times.iter().zip([0.0, 0.05, 0.1, 0.15, 0.2]) {
+        assert!(
+            *t > due - 1e-9 && *t < due + 0.004,
+            "row at {t} s for {due} s"
+        );
+    }
+    assert!(rows.iter().all(|r| r.len() == header.len()), "{text}");
+    // The last row's tips are the summary's final tips (to the last bit but one: the
+    // JSON reader's float parsing is not correctly rounded).
+    let last = rows.last().unwrap();
+    for limb in limbs {
+        let name = limb["name"].as_str().unwrap();
+        for (k, axis) in ["x", "y", "z"].iter().enumerate() {
+            let column = format!("tip_{name}_{axis}_m");
+            let at = header.iter().position(|h| *h == column).expect(&column);
+            let value: f64 = last[at].parse().unwrap();
+            let expected = limb["tip_m"][k].as_f64().unwrap();
+            assert!(
+                (value - expected).abs() <= 2.0 * f64::EPSILON * expected.abs(),
+                "{column}: {value} against {expected}"
+            );
+        }
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -60,7 +60,8 @@ enum Command {
         /// Also write the summary as JSON here.
         #[arg(long)]
         out: Option<PathBuf>,
-        /// Write the observation time series as CSV here.
+        /// Write the observation time series as CSV here (centroid, heading, spans,
+        /// field, SP, each limb's tip).
         #[arg(long)]
         trace: Option<PathBuf>,
         /// Sim time between trace rows, s.

@@ -147,7 +147,7 @@ pub fn run(
     );
     eprint!("{}", sim.submodels());
     let mut trace = trace
-        .map(|(p, interval)| Trace::create(p, interval))
+        .map(|(p, interval)| Trace::create(p, interval, &sim.observe()))
         .transpose()?;
     let mut progress = Progress::new(duration_s);
     let started = Instant::now();

@@ -17,8 +17,9 @@ pub struct Trace {
 }
 
 impl Trace {
-    /// Create `path` and write the header.
-    pub fn create(path: &Path, interval_s: f64) -> Result<Self, String> {
+    /// Create `path` and write the header: the columns of [`HEADER`], then each limb's tip
+    /// (`tip_<limb>_x_m`, `_y_m`, `_z_m`) in the order of `first`'s limbs.
+    pub fn create(path: &Path, interval_s: f64, first: &Observation) -> Result<Self, String> {
         if !(interval_s.is_finite() && interval_s > 0.0) {
             return Err(format!(
                 "--trace-interval = {interval_s}: must be a positive number of seconds"
@@ -27,7 +28,13 @@ impl Trace {
         let file =
             File::create(path).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
         let mut out = BufWriter::new(file);
-        writeln!(out, "{HEADER}").map_err(|e| e.to_string())?;
+        let mut header = HEADER.to_string();
+        for limb in &first.limbs {
+            for axis in ["x", "y", "z"] {
+                header.push_str(&format!(",tip_{}_{axis}_m", limb.name));
+            }
+        }
+        writeln!(out, "{header}").map_err(|e| e.to_string())?;
         Ok(Trace {
             out,
             schedule: Every::period(interval_s),
@@ -43,7 +50,7 @@ impl Trace {
     pub fn write(&mut self, o: &Observation) -> std::io::Result<()> {
         let c = o.centroid_m;
         let b = o.field_t;
-        writeln!(
+        write!(
             self.out,
             "{},{},{},{},{},{},{},{},{},{},{},{},{}",
             o.time_s,
@@ -59,7 +66,12 @@ impl Trace {
             b[1],
             b[2],
             o.mean_sp_fraction
-        )
+        )?;
+        for limb in &o.limbs {
+            let t = limb.tip_m;
+            write!(self.out, ",{},{},{}", t[0], t[1], t[2])?;
+        }
+        writeln!(self.out)
     }
 
     /// Flush to disk.
