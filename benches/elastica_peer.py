@@ -17,7 +17,6 @@ import io
 import json
 import logging
 import math
-import resource
 import subprocess
 import sys
 import tempfile
@@ -29,6 +28,7 @@ from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
 import elastica as ea
+from elastica_common import MagneticTorque, cheapest_within, child_cpu_s, strip_rod
 
 ROOT = Path(__file__).resolve().parent.parent
 SCENE = ROOT / "launch_configs" / "cantilever_elastica.yaml"
@@ -55,44 +55,18 @@ def elastica_tip(beta, phi):
     return end[2], end[3]
 
 
-def child_cpu_s():
-    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
-    return usage.ru_utime + usage.ru_stime
-
-
 def run_gelsim(gelsim, segments, dt_s, tmp):
     """Run the scene at `segments` and `dt_s`; returns (tip m, CPU s of the whole process,
     setup included, wall s)."""
-    text = SCENE.read_text()
-    assert "segments: 20" in text and "solver:" not in text
-    text = text.replace("segments: 20", f"segments: {segments}")
-    scene = tmp / f"cantilever_{segments}_{dt_s}.yaml"
-    scene.write_text(f"{text}solver:\n  dt_s: {dt_s}\n")
     out = tmp / f"summary_{segments}_{dt_s}.json"
     cpu0, wall0 = child_cpu_s(), time.perf_counter()
-    subprocess.run([gelsim, "run", str(scene), "--out", str(out)], check=True,
-                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    subprocess.run([gelsim, "run", str(SCENE), "--out", str(out),
+                    "--set", f"robot.segments={segments}", "--set", f"solver.dt_s={dt_s}"],
+                   check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     cpu, wall = child_cpu_s() - cpu0, time.perf_counter() - wall0
     summary = json.loads(out.read_text())
     # The scene clamps the root at the origin.
     return summary["final_state"]["limbs"][0]["tip_m"], cpu, wall
-
-
-class MagneticTorque(ea.NoForces):
-    """Torque m x B on every element, m = M A ds along the rod axis (director d3)."""
-
-    def __init__(self, moment_per_length_am, field_t):
-        super().__init__()
-        self.moment_per_length = moment_per_length_am
-        self.field = np.asarray(field_t, dtype=float)
-
-    def apply_torques(self, system, time=0.0):
-        # External torques are held in the material frame: B there is Q B.
-        b = np.einsum("ijk,j->ik", system.director_collection, self.field)
-        m = self.moment_per_length * system.rest_lengths
-        # (0, 0, m) x (b1, b2, b3) = (-m b2, m b1, 0).
-        system.external_torques[0, :] += -m * b[1]
-        system.external_torques[1, :] += m * b[0]
 
 
 class Cantilever(ea.BaseSystemCollection, ea.Constraints, ea.Forcing, ea.Damping):
@@ -114,32 +88,14 @@ def run_peer(p, segments, duration_s, simulate=True):
     dt = 0.5 * ds / math.sqrt(e / rho)
     for _attempt in range(6):
         system = Cantilever()
-        rod = ea.CosseratRod.straight_rod(
-            segments,
-            np.zeros(3),
-            np.array([1.0, 0.0, 0.0]),
-            np.array([0.0, 0.0, 1.0]),
-            length,
-            math.sqrt(area / math.pi),  # circle of the strip's area: same mass per length
-            rho,
-            youngs_modulus=e,
-            shear_modulus=g,
-        )
-        # The strip's rectangular section: bending about d2 (the width axis, world y) with
-        # I = w h^3 / 12, about d1 with w^3 h / 12, twist G J (thin plate J ~ w h^3 / 3).
-        rod.bend_matrix[0, 0, :] = e * thick * width**3 / 12.0
-        rod.bend_matrix[1, 1, :] = ei
-        rod.bend_matrix[2, 2, :] = g * width * thick**3 / 3.0
-        rod.shear_matrix[0, 0, :] = g * area
-        rod.shear_matrix[1, 1, :] = g * area
-        rod.shear_matrix[2, 2, :] = e * area
+        rod = strip_rod(p, segments, np.zeros(3))
         system.append(rod)
         system.constrain(rod).using(
             ea.OneEndFixedBC, constrained_position_idx=(0,), constrained_director_idx=(0,)
         )
         system.add_forcing_to(rod).using(
             MagneticTorque, moment_per_length_am=p["magnetization_a_per_m"] * area,
-            field_t=p["field_t"]
+            field_t=lambda _t: np.asarray(p["field_t"], dtype=float)
         )
         system.dampen(rod).using(
             ea.AnalyticalLinearDamper, uniform_damping_constant=2.0 * omega1, time_step=dt
@@ -158,22 +114,12 @@ def run_peer(p, segments, duration_s, simulate=True):
 
 
 def refine(name, runs, reference):
-    """Prints every run; returns, per target, the cheapest run within it as
-    (label, error, CPU s). Stops once every target is met (runs come cheapest first)."""
-    best = {}
-    for label, result in runs:
-        if result is None:
-            print(f"  {name:10s} {label}: diverged")
-            continue
-        x, z, cpu, extra = result
-        err = math.hypot(x - reference[0], z - reference[1])
-        print(f"  {name:10s} {label}: tip error {err:.2e} L, CPU {cpu:.3f} s {extra}")
-        for target in TARGETS:
-            if err <= target and (target not in best or cpu < best[target][2]):
-                best[target] = (label, err, cpu)
-        if all(t in best for t in TARGETS) and name != "gelsim":
-            break
-    return best
+    """The cheapest run within each target ([`cheapest_within`]); PyElastica's runs stop
+    once every target is met."""
+    return cheapest_within(
+        name, runs, lambda r: math.hypot(r[0] - reference[0], r[1] - reference[1]),
+        lambda err: f"{err:.2e} L", TARGETS, stop_when_met=name != "gelsim",
+    )
 
 
 def main():

@@ -1,7 +1,8 @@
 #!/bin/sh
-# gelsim against PyElastica on the magnetic cantilever: makes a venv with pyelastica 1.0.0
-# (in the cargo target folder), builds gelsim, runs benches/elastica_peer.py and keeps its
-# output in benches/reports/elastica_peer.txt (about 2 min on 2 cores).
+# gelsim against PyElastica: makes a venv with pyelastica 1.0.0 (in the cargo target
+# folder), builds gelsim, and runs benches/elastica_peer.py (the magnetic cantilever)
+# and benches/elastica_swimmer.py (the drag-driven swimmer), keeping their output in
+# benches/reports/elastica_peer.txt and elastica_swimmer.txt (about 5 min on 2 cores).
 set -eu
 cd "$(dirname "$0")/.."
 TARGET="${CARGO_TARGET_DIR:-target}"
@@ -11,7 +12,9 @@ if [ ! -x "$VENV/bin/python" ]; then
 fi
 "$VENV/bin/pip" install --quiet pyelastica==1.0.0
 cargo build --release --quiet --bin gelsim --example strip_params
-OUT=benches/reports/elastica_peer.txt
-"$VENV/bin/python" benches/elastica_peer.py "$TARGET/release/gelsim" \
-    "$TARGET/release/examples/strip_params" > "$OUT"
-cat "$OUT"
+for case in peer swimmer; do
+    OUT="benches/reports/elastica_$case.txt"
+    "$VENV/bin/python" "benches/elastica_$case.py" "$TARGET/release/gelsim" \
+        "$TARGET/release/examples/strip_params" > "$OUT"
+    cat "$OUT"
+done
