@@ -4,6 +4,7 @@
 //! each run with a converged reference run of the same scene.
 
 pub mod plot;
+pub mod sweep;
 
 use crate::scene::{Robot, Scene};
 use crate::sim::{SimError, Simulation};
@@ -19,6 +20,17 @@ pub struct Setting {
     pub segments: u32,
     /// Chemistry layers through the thickness.
     pub layers: u32,
+}
+
+impl Setting {
+    /// The scene's own resolution.
+    pub fn of(scene: &Scene) -> Self {
+        Setting {
+            dt_s: scene.solver.dt_s,
+            segments: segments_of(scene),
+            layers: scene.solver.chemistry_layers,
+        }
+    }
 }
 
 /// The grid to measure and the reference to measure it against.
@@ -45,9 +57,11 @@ impl Grid {
     /// segments, a quarter to all of the layers; the reference at dt/8, four times the
     /// segments and twice the layers.
     pub fn around(scene: &Scene, has_chemistry: bool) -> Self {
-        let dt = scene.solver.dt_s;
-        let n = segments_of(scene);
-        let layers = scene.solver.chemistry_layers;
+        let Setting {
+            dt_s: dt,
+            segments: n,
+            layers,
+        } = Setting::of(scene);
         let reference = Setting {
             dt_s: dt / 8.0,
             segments: 4 * n,

@@ -1,5 +1,5 @@
-//! Command-line adapter: `gelsim run`, `check`, `node`, `resim`, `replay`, `serve` and
-//! `bench`.
+//! Command-line adapter: `gelsim run`, `check`, `node`, `resim`, `replay`, `serve`,
+//! `bench` and `sweep`.
 
 mod bench;
 mod node;
@@ -8,8 +8,10 @@ mod replay;
 mod resim;
 mod run;
 mod serve;
+mod sweep;
 mod trace;
 
+use crate::bench::sweep::Axis;
 use crate::ros::node::{IpcConfig, RecordTo};
 use crate::scene::{Override, SceneSource};
 use crate::view;
@@ -215,6 +217,29 @@ enum Command {
         #[arg(long, default_value = "benches/reports")]
         out_dir: PathBuf,
     },
+    /// Parameter sweep: run the scene once per combination of the values of some of its
+    /// keys (in parallel), measure each over the second half of its run, print the table
+    /// and write it as CSV.
+    Sweep {
+        /// Scene file (YAML).
+        scene: PathBuf,
+        #[command(flatten)]
+        changes: Changes,
+        /// A key and its values, as a YAML list: field.frequency_hz=[0.3, 0.5, 0.7]
+        /// (each value any YAML, as --set takes it). Repeatable: every combination runs,
+        /// the first key varying slowest.
+        #[arg(long = "vary", value_name = "KEY=[V1, V2, ...]", required = true)]
+        vary: Vec<Axis>,
+        /// Sim time of every run, s (default: the scene's duration_s).
+        #[arg(long)]
+        duration: Option<f64>,
+        /// Runs at a time (0: one per core).
+        #[arg(long, default_value_t = 0)]
+        jobs: usize,
+        /// Also write the table as CSV here.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Validate a scene and print which sub-models will run and why.
     Check {
         /// Scene file (YAML).
@@ -252,6 +277,14 @@ pub fn main() -> ExitCode {
                 .then(|| view::Sink::from_choice(rerun_save, rerun_connect)),
         ),
         Command::Check { scene, changes } => run::check(&changes.to(scene)),
+        Command::Sweep {
+            scene,
+            changes,
+            vary,
+            duration,
+            jobs,
+            out,
+        } => sweep::sweep(&changes.to(scene), &vary, duration, jobs, out.as_deref()),
         Command::Replay {
             file,
             rrd,

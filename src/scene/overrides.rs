@@ -45,44 +45,56 @@ impl FromStr for Override {
 
     /// Errors say what is wrong with `text` (the caller names the flag and the text).
     fn from_str(text: &str) -> Result<Self, String> {
-        let bad = |why: &str| why.to_string();
         let (key, value) = text
             .split_once('=')
-            .ok_or_else(|| bad("expected KEY=VALUE, e.g. solver.dt_s=0.008"))?;
-        let mut path = Vec::new();
-        for part in key.trim().split('.') {
-            let (name, mut indices) = part.split_at(part.find('[').unwrap_or(part.len()));
-            if name.is_empty() {
-                return Err(bad(
-                    "every part of KEY needs a name, as in lights[0].intensity_mw_per_cm2",
-                ));
-            }
-            path.push(Step::Key(name.to_string()));
-            while !indices.is_empty() {
-                let index = indices
-                    .strip_prefix('[')
-                    .and_then(|s| s.split_once(']'))
-                    .and_then(|(i, rest)| Some((i.parse::<usize>().ok()?, rest)));
-                let Some((index, rest)) = index else {
-                    return Err(bad(
-                        "a list index is a whole number in brackets, as in lights[0]",
-                    ));
-                };
-                path.push(Step::Index(index));
-                indices = rest;
-            }
-        }
-        let value =
-            serde_norway::from_str(value).map_err(|e| bad(&format!("VALUE is not YAML: {e}")))?;
+            .ok_or("expected KEY=VALUE, e.g. solver.dt_s=0.008")?;
+        let value = serde_norway::from_str(value).map_err(|e| format!("VALUE is not YAML: {e}"))?;
         Ok(Override {
             text: text.to_string(),
-            path,
+            path: key_path(key)?,
             value,
         })
     }
 }
 
+/// The steps of KEY: dotted names, each with any list indices in brackets.
+fn key_path(key: &str) -> Result<Vec<Step>, String> {
+    let mut path = Vec::new();
+    for part in key.trim().split('.') {
+        let (name, mut indices) = part.split_at(part.find('[').unwrap_or(part.len()));
+        if name.is_empty() {
+            return Err(
+                "every part of KEY needs a name, as in lights[0].intensity_mw_per_cm2".into(),
+            );
+        }
+        path.push(Step::Key(name.to_string()));
+        while !indices.is_empty() {
+            let index = indices
+                .strip_prefix('[')
+                .and_then(|s| s.split_once(']'))
+                .and_then(|(i, rest)| Some((i.parse::<usize>().ok()?, rest)));
+            let Some((index, rest)) = index else {
+                return Err("a list index is a whole number in brackets, as in lights[0]".into());
+            };
+            path.push(Step::Index(index));
+            indices = rest;
+        }
+    }
+    Ok(path)
+}
+
 impl Override {
+    /// KEY (as in KEY=VALUE) set to `value`; shown as KEY=VALUE with VALUE in JSON (which
+    /// YAML reads).
+    pub fn new(key: &str, value: Value) -> Result<Self, String> {
+        let shown = serde_json::to_string(&value).map_err(|e| e.to_string())?;
+        Ok(Override {
+            text: format!("{}={shown}", key.trim()),
+            path: key_path(key)?,
+            value,
+        })
+    }
+
     /// Apply to a scene's YAML document.
     pub(crate) fn apply(&self, document: &mut Value) -> Result<(), String> {
         let mut node = document;

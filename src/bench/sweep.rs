@@ -1,0 +1,141 @@
+//! Parameter sweeps (`gelsim sweep`): one run of a scene per combination of values of
+//! some of its keys, each measured as a work–precision run is ([`super::measure`]).
+
+use std::str::FromStr;
+
+use rayon::prelude::*;
+use serde_norway::Value;
+
+use super::{Run, Setting, measure};
+use crate::scene::{Override, Scene};
+
+/// One swept key and its values, from `KEY=[V1, V2, …]` (a YAML list; each value any
+/// YAML, as `--set` takes it).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Axis {
+    /// The key, as given.
+    pub key: String,
+    /// One change per value, in the order given.
+    pub changes: Vec<Override>,
+}
+
+impl FromStr for Axis {
+    type Err = String;
+
+    /// Errors say what is wrong with `text` (the caller names the flag and the text).
+    fn from_str(text: &str) -> Result<Self, String> {
+        let (key, values) = text
+            .split_once('=')
+            .ok_or("expected KEY=[V1, V2, ...], e.g. field.frequency_hz=[0.3, 0.5, 0.7]")?;
+        let values: Value =
+            serde_norway::from_str(values).map_err(|e| format!("the values are not YAML: {e}"))?;
+        let Value::Sequence(values) = values else {
+            return Err(format!(
+                "the values are a YAML list, as in {}=[0.3, 0.5, 0.7]",
+                key.trim()
+            ));
+        };
+        if values.is_empty() {
+            return Err("the list of values is empty".into());
+        }
+        Ok(Axis {
+            key: key.trim().to_string(),
+            changes: values
+                .into_iter()
+                .map(|v| Override::new(key, v))
+                .collect::<Result<_, _>>()?,
+        })
+    }
+}
+
+/// Every combination of one value per axis, the first axis varying slowest: the changes
+/// of each run, in axis order.
+pub fn combinations(axes: &[Axis]) -> Vec<Vec<Override>> {
+    axes.iter().fold(vec![Vec::new()], |runs, axis| {
+        runs.iter()
+            .flat_map(|run| {
+                axis.changes.iter().map(move |change| {
+                    let mut next = run.clone();
+                    next.push(change.clone());
+                    next
+                })
+            })
+            .collect()
+    })
+}
+
+/// Run every scene at its own setting for `duration_s` on a pool of `jobs` threads (0:
+/// one per core), sampling every step; results in the order of `scenes` (a run that
+/// fails gives its error, the others go on). `done` hears each finished run, with its
+/// index, as it ends.
+pub fn measure_each(
+    scenes: &[Scene],
+    duration_s: f64,
+    jobs: usize,
+    done: impl Fn(usize, &Result<Run, String>) + Sync,
+) -> Result<Vec<Result<Run, String>>, rayon::ThreadPoolBuildError> {
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs).build()?;
+    Ok(pool.install(|| {
+        scenes
+            .par_iter()
+            .enumerate()
+            .map(|(i, scene)| {
+                let setting = Setting::of(scene);
+                let run =
+                    measure(scene, &setting, duration_s, setting.dt_s).map_err(|e| e.to_string());
+                done(i, &run);
+                run
+            })
+            .collect()
+    }))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn shown(runs: &[Vec<Override>]) -> Vec<Vec<String>> {
+        runs.iter()
+            .map(|run| run.iter().map(|c| c.to_string()).collect())
+            .collect()
+    }
+
+    #[test]
+    fn combinations_vary_the_first_axis_slowest() {
+        let axes: Vec<Axis> = ["field.frequency_hz=[0.3, 0.7]", "robot.segments=[3, 6, 12]"]
+            .iter()
+            .map(|a| a.parse().unwrap())
+            .collect();
+        let runs = combinations(&axes);
+        assert_eq!(runs.len(), 6);
+        assert_eq!(
+            shown(&runs)[..4],
+            [
+                ["field.frequency_hz=0.3", "robot.segments=3"],
+                ["field.frequency_hz=0.3", "robot.segments=6"],
+                ["field.frequency_hz=0.3", "robot.segments=12"],
+                ["field.frequency_hz=0.7", "robot.segments=3"],
+            ]
+        );
+        // No axes: one run, the scene as it is.
+        assert_eq!(combinations(&[]), vec![Vec::<Override>::new()]);
+        // A value may be any YAML, a list included.
+        let axis: Axis = "field.axis=[[0, 0, 1], [1, 0, 0]]".parse().unwrap();
+        assert_eq!(axis.changes[1].to_string(), "field.axis=[1,0,0]");
+    }
+
+    #[test]
+    fn an_axis_needs_a_key_and_a_list_of_values() {
+        let err = |text: &str| text.parse::<Axis>().unwrap_err();
+        assert_eq!(
+            err("field.frequency_hz"),
+            "expected KEY=[V1, V2, ...], e.g. field.frequency_hz=[0.3, 0.5, 0.7]"
+        );
+        assert_eq!(
+            err("field.frequency_hz=0.5"),
+            "the values are a YAML list, as in field.frequency_hz=[0.3, 0.5, 0.7]"
+        );
+        assert_eq!(err("field.frequency_hz=[]"), "the list of values is empty");
+        assert!(err("field.frequency_hz=[0.3").starts_with("the values are not YAML: "));
+    }
+}

@@ -1,0 +1,192 @@
+//! `gelsim sweep SCENE --vary KEY=[V1, V2, …]…`: one run per combination of the values,
+//! a table on stdout and, with `--out`, a CSV.
+
+use crate::bench::Run;
+use crate::bench::sweep::{Axis, combinations, measure_each};
+use crate::scene::{Override, Scene, SceneSource};
+use std::error::Error;
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// Run every combination of `axes` on `source`'s scene for `duration` (default: its
+/// `duration_s`) on `jobs` threads (0: one per core); print the table, write `out`.
+/// Every combination is validated before anything runs; a run that fails is reported in
+/// its row, the others go on, and the command then fails naming how many did.
+pub fn sweep(
+    source: &SceneSource,
+    axes: &[Axis],
+    duration: Option<f64>,
+    jobs: usize,
+    out: Option<&Path>,
+) -> Result<(), Box<dyn Error>> {
+    let base = source.load()?;
+    let duration_s = duration.unwrap_or(base.duration_s);
+    if !(duration_s.is_finite() && duration_s > 0.0) {
+        return Err(
+            format!("--duration = {duration_s}: must be a positive number of seconds").into(),
+        );
+    }
+    let runs = combinations(axes);
+    let scenes = runs
+        .iter()
+        .map(|changes| {
+            let all: Vec<Override> = source.overrides.iter().chain(changes).cloned().collect();
+            Scene::load_with(&source.path, &all)
+                .map_err(|e| format!("{e} (in the run {})", shown(changes)))
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    eprintln!(
+        "sweep \"{}\": {} runs of {duration_s} s, each measured over its second half",
+        base.name,
+        scenes.len()
+    );
+    let results = measure_each(&scenes, duration_s, jobs, |i, result| {
+        let outcome = match result {
+            Ok(run) => format!("real-time factor {:.1}", run.real_time_factor()),
+            Err(e) => format!("failed: {e}"),
+        };
+        eprintln!(
+            "  run {} of {} ({}): {outcome}",
+            i + 1,
+            runs.len(),
+            shown(&runs[i])
+        );
+    })?;
+    print!("{}", table(axes, &runs, &results));
+    if let Some(out) = out {
+        std::fs::write(out, csv(axes, &runs, &results))
+            .map_err(|e| format!("cannot write {}: {e}", out.display()))?;
+        println!("written to {}", out.display());
+    }
+    let failed = results.iter().filter(|r| r.is_err()).count();
+    if failed > 0 {
+        return Err(format!("{failed} of {} runs failed (see their rows)", results.len()).into());
+    }
+    Ok(())
+}
+
+/// A run's changes as `KEY=VALUE, …`.
+fn shown(changes: &[Override]) -> String {
+    let texts: Vec<String> = changes.iter().map(|c| c.to_string()).collect();
+    texts.join(", ")
+}
+
+/// The value a change sets, as written in its KEY=VALUE.
+fn value_of(change: &Override) -> String {
+    let text = change.to_string();
+    text.split_once('=')
+        .map_or(text.clone(), |(_, v)| v.to_string())
+}
+
+/// |v| and v in mm/s.
+fn velocity_mm_per_s(run: &Run) -> (f64, [f64; 3]) {
+    let v = run.measures.mean_velocity_m_per_s.map(|c| 1e3 * c);
+    ((v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt(), v)
+}
+
+fn table(axes: &[Axis], runs: &[Vec<Override>], results: &[Result<Run, String>]) -> String {
+    let mut out = String::from("|");
+    for axis in axes {
+        let _ = write!(out, " {} |", axis.key);
+    }
+    out.push_str(
+        " mean speed (mm/s) | mean velocity x, y, z (mm/s) | leg-span amplitude (µm) | \
+         final heading (deg) | real-time factor | Newton/step |\n|",
+    );
+    out.push_str(&"---|".repeat(axes.len() + 6));
+    out.push('\n');
+    for (changes, result) in runs.iter().zip(results) {
+        out.push('|');
+        for change in changes {
+            let _ = write!(out, " {} |", value_of(change));
+        }
+        match result {
+            Ok(run) => {
+                let (speed, v) = velocity_mm_per_s(run);
+                let _ = writeln!(
+                    out,
+                    " {speed:.4} | {:.4}, {:.4}, {:.4} | {:.3} | {:.2} | {:.1} | {:.2} |",
+                    v[0],
+                    v[1],
+                    v[2],
+                    1e6 * run.measures.leg_span_amplitude_m,
+                    run.measures.final_heading_rad.to_degrees(),
+                    run.real_time_factor(),
+                    run.newton_per_step
+                );
+            }
+            Err(e) => {
+                let _ = writeln!(out, " failed: {} |{}", e.replace('|', "/"), " |".repeat(5));
+            }
+        }
+    }
+    out
+}
+
+/// A CSV field: quoted when it holds a comma, a quote or a line break.
+fn field(text: &str) -> String {
+    if text.contains([',', '"', '\n']) {
+        format!("\"{}\"", text.replace('"', "\"\""))
+    } else {
+        text.to_string()
+    }
+}
+
+fn csv(axes: &[Axis], runs: &[Vec<Override>], results: &[Result<Run, String>]) -> String {
+    let mut out: Vec<String> = axes.iter().map(|a| field(&a.key)).collect();
+    out.extend(
+        [
+            "mean_speed_m_per_s",
+            "mean_vx_m_per_s",
+            "mean_vy_m_per_s",
+            "mean_vz_m_per_s",
+            "leg_span_amplitude_m",
+            "leg_span_fundamental_m",
+            "final_x_m",
+            "final_y_m",
+            "final_z_m",
+            "final_heading_rad",
+            "real_time_factor",
+            "newton_per_step",
+            "error",
+        ]
+        .map(String::from),
+    );
+    let mut text = out.join(",") + "\n";
+    for (changes, result) in runs.iter().zip(results) {
+        let mut row: Vec<String> = changes.iter().map(|c| field(&value_of(c))).collect();
+        match result {
+            Ok(run) => {
+                let m = &run.measures;
+                let (speed, _) = velocity_mm_per_s(run);
+                let v = m.mean_velocity_m_per_s;
+                let c = m.final_centroid_m;
+                row.extend(
+                    [
+                        1e-3 * speed,
+                        v[0],
+                        v[1],
+                        v[2],
+                        m.leg_span_amplitude_m,
+                        m.leg_span_fundamental_m.unwrap_or(f64::NAN),
+                        c[0],
+                        c[1],
+                        c[2],
+                        m.final_heading_rad,
+                        run.real_time_factor(),
+                        run.newton_per_step,
+                    ]
+                    .map(|x| x.to_string()),
+                );
+                row.push(String::new());
+            }
+            Err(e) => {
+                row.extend(std::iter::repeat_n(String::new(), 12));
+                row.push(field(e));
+            }
+        }
+        text.push_str(&row.join(","));
+        text.push('\n');
+    }
+    text
+}

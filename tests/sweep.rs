@@ -1,0 +1,149 @@
+//! `gelsim sweep`: one run per combination of values, each the run `gelsim run --set`
+//! makes; a combination that does not fit stops it before anything runs; a run that
+//! fails costs only its row.
+
+#[path = "common/process.rs"]
+mod process;
+
+use process::{gelsim, scratch, text};
+use serde_json::Value;
+use std::path::Path;
+
+const WALKER: &str = "launch_configs/walker_floor_lit.yaml";
+const CANTILEVER: &str = "launch_configs/cantilever_elastica.yaml";
+
+/// The CSV as a header and rows of cells (no cell here holds a comma).
+fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<String>>) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text
+        .lines()
+        .map(|l| l.split(',').map(String::from).collect());
+    (lines.next().unwrap(), lines.collect())
+}
+
+/// `gelsim sweep` of the cantilever with `args`, which must exit 2; its stderr.
+fn failing_sweep(args: &[&str]) -> String {
+    let result = gelsim()
+        .args(["sweep", CANTILEVER])
+        .args(args)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&result.stderr).into_owned();
+    assert_eq!(result.status.code(), Some(2), "{stderr}");
+    stderr
+}
+
+fn sweep_walker(out: &Path, jobs: &str) {
+    let result = gelsim()
+        .args(["sweep", WALKER, "--duration", "1", "--jobs", jobs])
+        .args(["--vary", "field.frequency_hz=[0.5, 0.7]"])
+        .args(["--set", "field.amplitude_t=0.016", "--out"])
+        .arg(out)
+        .output()
+        .unwrap();
+    assert!(result.status.success(), "{}", text(&result));
+}
+
+/// Each row is the run `gelsim run --set` makes with that row's values (the same final
+/// centroid), and the rows do not depend on how many run at a time.
+#[test]
+fn each_row_is_the_run_of_its_values_whatever_the_jobs() {
+    let dir = scratch("sweep", "rows");
+    let (two, one) = (dir.join("two.csv"), dir.join("one.csv"));
+    sweep_walker(&two, "2");
+    sweep_walker(&one, "1");
+    let (header, rows) = read_csv(&two);
+    assert_eq!(header[0], "field.frequency_hz");
+    assert_eq!(rows.len(), 2);
+    let column = |name: &str| header.iter().position(|h| h == name).unwrap();
+    // Every column but the timing is the same on one thread and on two.
+    let timing = column("real_time_factor");
+    let (_, rows_one) = read_csv(&one);
+    for (a, b) in rows.iter().zip(&rows_one) {
+        for (k, (x, y)) in a.iter().zip(b).enumerate() {
+            assert!(k == timing || x == y, "{}: {x} against {y}", header[k]);
+        }
+    }
+    for (row, frequency) in rows.iter().zip(["0.5", "0.7"]) {
+        assert_eq!(row[0], frequency);
+        assert_eq!(row[column("error")], "");
+        let summary = dir.join(format!("run_{frequency}.json"));
+        let run = gelsim()
+            .args(["run", WALKER, "--duration", "1"])
+            .args(["--set", "field.amplitude_t=0.016"])
+            .args(["--set", &format!("field.frequency_hz={frequency}"), "--out"])
+            .arg(&summary)
+            .output()
+            .unwrap();
+        assert!(run.status.success(), "{}", text(&run));
+        let json: Value =
+            serde_json::from_str(&std::fs::read_to_string(&summary).unwrap()).unwrap();
+        for (k, axis) in ["x", "y", "z"].iter().enumerate() {
+            let swept: f64 = row[column(&format!("final_{axis}_m"))].parse().unwrap();
+            let ran = json["final_state"]["centroid_m"][k].as_f64().unwrap();
+            // The same bits, up to the JSON reader's float parsing (not correctly
+            // rounded: within an ulp or two).
+            assert!(
+                (swept - ran).abs() <= 2.0 * f64::EPSILON * ran.abs(),
+                "{frequency} Hz, {axis}: sweep {swept}, run {ran}"
+            );
+        }
+    }
+    let speeds: Vec<f64> = rows
+        .iter()
+        .map(|r| r[column("mean_speed_m_per_s")].parse().unwrap())
+        .collect();
+    assert_ne!(speeds[0], speeds[1], "the swept value changed the run");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// A value that does not fit stops the sweep before any run, naming the run it is in;
+/// a list that is not one is refused by the command line.
+#[test]
+fn a_combination_that_does_not_fit_stops_the_sweep_before_it_runs() {
+    let dir = scratch("sweep", "bad");
+    let out = dir.join("never.csv");
+    let out_arg = out.to_str().unwrap();
+    let stderr = failing_sweep(&["--vary", "solver.dt_s=[0.001, -1]", "--out", out_arg]);
+    assert!(
+        stderr.contains("solver.dt_s = -1: must be in (1e-7, 1] s (in the run solver.dt_s=-1)"),
+        "{stderr}"
+    );
+    assert!(!stderr.contains("run 1 of"), "{stderr}");
+    assert!(!out.exists());
+    let stderr = failing_sweep(&["--vary", "solver.dt_s=0.001"]);
+    assert!(
+        stderr.contains("the values are a YAML list, as in solver.dt_s=[0.3, 0.5, 0.7]"),
+        "{stderr}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// A run that diverges fails its row only: the other runs and the CSV are kept, and the
+/// sweep then exits 2 saying how many failed. (A shear modulus of 1e308 Pa overflows the
+/// first step: tests/divergence_guard.rs.)
+#[test]
+fn a_run_that_fails_costs_only_its_row() {
+    let dir = scratch("sweep", "failed");
+    let out = dir.join("sweep.csv");
+    let stderr = failing_sweep(&[
+        "--duration",
+        "0.05",
+        "--vary",
+        "material.shear_modulus_pa=[2000, 1e308]",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(
+        stderr.contains("error: 1 of 2 runs failed (see their rows)"),
+        "{stderr}"
+    );
+    let (header, rows) = read_csv(&out);
+    let error = header.iter().position(|h| h == "error").unwrap();
+    let tip_x = header.iter().position(|h| h == "final_x_m").unwrap();
+    assert_eq!(rows[0][error], "");
+    assert!(rows[0][tip_x].parse::<f64>().unwrap().is_finite());
+    assert!(!rows[1][error].is_empty(), "{:?}", rows[1]);
+    assert!(rows[1][tip_x].is_empty());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
