@@ -2,7 +2,7 @@
 # gelsim against PyElastica: makes a venv with pyelastica 1.0.0 (in the cargo target
 # folder), builds gelsim, and runs benches/elastica_peer.py (the magnetic cantilever)
 # and benches/elastica_swimmer.py (the drag-driven swimmer), keeping their output in
-# benches/reports/elastica_peer.txt and elastica_swimmer.txt (about 5 min on 2 cores).
+# benches/reports/elastica_peer.txt and elastica_swimmer.txt (about 2 min on 2 cores).
 set -eu
 cd "$(dirname "$0")/.."
 TARGET="${CARGO_TARGET_DIR:-target}"

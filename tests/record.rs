@@ -91,7 +91,7 @@ fn wait_for_flushes(child: &mut Child, find: impl Fn() -> Option<PathBuf>) -> Pa
 /// `gelsim run` of the walker for 600 s of sim time (minutes of wall time), recording
 /// to `file`, with `extra` arguments and stderr to `stderr`; returned once two flushes
 /// reached the file ([`wait_for_flushes`]).
-fn recording_walker(file: &Path, extra: &[&Path], stderr: Stdio) -> Child {
+fn recording_walker(file: &Path, extra: &[&std::ffi::OsStr], stderr: Stdio) -> Child {
     let mut child = gelsim()
         .args(["run", WALKER, "--duration", "600", "--record"])
         .arg(file)
@@ -532,7 +532,7 @@ fn sigint_finishes_a_run_recording() {
     let file = dir.join("run.mcap");
     let summary = dir.join("summary.json");
     let stderr = File::create(dir.join("stderr.txt")).unwrap().into();
-    let child = recording_walker(&file, &[Path::new("--out"), &summary], stderr);
+    let child = recording_walker(&file, &["--out".as_ref(), summary.as_os_str()], stderr);
     let flushed = snapshot(&file, &dir);
     send(&child, libc::SIGINT);
     let status = process::finish(child, "gelsim run", Duration::from_secs(60));

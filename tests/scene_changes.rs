@@ -68,8 +68,8 @@ fn a_changed_run_is_reported_recorded_and_reproduced() {
     assert!(out.status.success(), "{log}");
     assert!(
         log.contains(
-            "(changed by --set solver.dt_s=0.002 --set lights[0].intensity_mw_per_cm2=48): \
-             0.2 s of sim time, dt 0.002 s"
+            "(changed by solver.dt_s=0.002, lights[0].intensity_mw_per_cm2=48): 0.2 s of \
+             sim time, dt 0.002 s"
         ),
         "{log}"
     );
@@ -86,8 +86,7 @@ fn a_changed_run_is_reported_recorded_and_reproduced() {
     let attached = String::from_utf8(rec.attachment("scene.yaml").unwrap().to_vec()).unwrap();
     assert!(
         attached.starts_with(&format!(
-            "# {WALKER} changed by --set solver.dt_s=0.002 --set \
-             lights[0].intensity_mw_per_cm2=48\n"
+            "# {WALKER} changed by solver.dt_s=0.002, lights[0].intensity_mw_per_cm2=48\n"
         )),
         "{attached}"
     );
@@ -98,7 +97,7 @@ fn a_changed_run_is_reported_recorded_and_reproduced() {
     let meta = rec.metadata_named("gelsim").next().unwrap();
     assert_eq!(
         meta["scene_changes"],
-        "--set solver.dt_s=0.002 --set lights[0].intensity_mw_per_cm2=48"
+        "solver.dt_s=0.002, lights[0].intensity_mw_per_cm2=48"
     );
     let resim = gelsim().arg("resim").arg(&file).output().unwrap();
     assert!(resim.status.success(), "{}", text(&resim));
@@ -125,13 +124,13 @@ fn a_change_that_does_not_fit_stops_before_anything_runs() {
         ),
         (
             "solver.dt=0.008",
-            format!("error: {WALKER}: unknown field `dt`, expected one of `dt_s`"),
+            format!("error: {WALKER}: solver: unknown field `dt`, expected one of `dt_s`"),
         ),
         (
             "lights[1].intensity_mw_per_cm2=5",
             format!(
-                "error: {WALKER}: --set lights[1].intensity_mw_per_cm2=5: lights has no \
-                 index 1 (indices 0 to 0)"
+                "error: {WALKER}: the change lights[1].intensity_mw_per_cm2=5: lights has \
+                 no index 1 (indices 0 to 0)"
             ),
         ),
         (
@@ -152,6 +151,33 @@ fn a_change_that_does_not_fit_stops_before_anything_runs() {
         assert!(!stderr.contains("sub-models"), "{change}: {stderr}");
         assert!(!file.exists(), "{change}");
     }
+    // A value of the wrong type names its key, as in the file; a file's own error is
+    // not blamed on a change that does not touch it.
+    let out = gelsim()
+        .args(["check", WALKER, "--set", "solver.dt_s=abc"])
+        .output()
+        .unwrap();
+    assert_eq!(
+        String::from_utf8_lossy(&out.stderr).trim_end(),
+        format!(
+            "error: {WALKER}: solver.dt_s: invalid type: string \"abc\", expected f64, in \
+             the scene as changed by solver.dt_s=abc"
+        )
+    );
+    let broken = dir.join("broken.yaml");
+    std::fs::write(&broken, "name: x\nduration_s: abc\n").unwrap();
+    let out = gelsim()
+        .arg("check")
+        .arg(&broken)
+        .args(["--set", "name=y"])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("duration_s: invalid type: string \"abc\", expected f64 at line 2"),
+        "{stderr}"
+    );
+    assert!(!stderr.contains("changed by"), "{stderr}");
     // `check`, `bench`, `serve` and `node` take the same changes.
     for command in [
         &["check", WALKER][..],
@@ -171,5 +197,39 @@ fn a_change_that_does_not_fit_stops_before_anything_runs() {
             "{command:?}: {stderr}"
         );
     }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// The node runs the changed scene and says so; its recording attaches the scene as it
+/// ran, changes included.
+#[test]
+fn a_node_runs_the_changed_scene_and_says_so() {
+    let dir = scratch("scene-changes", "node");
+    let file = dir.join("node.mcap");
+    // A DDS domain of its own: tests/ros_node.rs has 1–90, node_ipc 91–99, the peer
+    // self-test 100–219, record 220–229.
+    let domain = (230 + std::process::id() % 3).to_string();
+    let out = gelsim()
+        .args(["node", WALKER, "--rate", "max", "--duration", "0.1"])
+        .args([
+            "--domain-id",
+            &domain,
+            "--set",
+            "solver.dt_s=0.002",
+            "--record",
+        ])
+        .arg(&file)
+        .output()
+        .unwrap();
+    let log = text(&out);
+    assert!(out.status.success(), "{log}");
+    assert!(
+        log.contains(&format!("{WALKER}: changed by solver.dt_s=0.002")),
+        "{log}"
+    );
+    let rec = Recording::read(&file).unwrap();
+    let attached = rec.attachment("scene.yaml").unwrap();
+    let scene = Scene::from_yaml_str(std::str::from_utf8(attached).unwrap()).unwrap();
+    assert_eq!(scene.solver.dt_s, 0.002);
     std::fs::remove_dir_all(&dir).unwrap();
 }

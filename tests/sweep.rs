@@ -12,7 +12,8 @@ use std::path::Path;
 const WALKER: &str = "launch_configs/walker_floor_lit.yaml";
 const CANTILEVER: &str = "launch_configs/cantilever_elastica.yaml";
 
-/// The CSV as a header and rows of cells (no cell here holds a comma).
+/// The CSV as a header and rows of cells (no cell these tests read holds a comma, so
+/// none is quoted).
 fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<String>>) {
     let text = std::fs::read_to_string(path).unwrap();
     let mut lines = text
@@ -143,7 +144,39 @@ fn a_run_that_fails_costs_only_its_row() {
     let tip_x = header.iter().position(|h| h == "final_x_m").unwrap();
     assert_eq!(rows[0][error], "");
     assert!(rows[0][tip_x].parse::<f64>().unwrap().is_finite());
-    assert!(!rows[1][error].is_empty(), "{:?}", rows[1]);
+    assert!(
+        rows[1][error].starts_with("diverged at step 1"),
+        "{:?}",
+        rows[1]
+    );
     assert!(rows[1][tip_x].is_empty());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// A swept `duration_s` is each run's own duration when `--duration` is not given.
+#[test]
+fn a_swept_duration_is_each_runs_own() {
+    let dir = scratch("sweep", "duration");
+    let out = dir.join("sweep.csv");
+    let result = gelsim()
+        .args([
+            "sweep",
+            CANTILEVER,
+            "--vary",
+            "duration_s=[0.02, 0.04]",
+            "--out",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(result.status.success(), "{}", text(&result));
+    let (header, rows) = read_csv(&out);
+    let x = header.iter().position(|h| h == "final_x_m").unwrap();
+    assert_ne!(rows[0][x], rows[1][x], "both ran the same time: {rows:?}");
+    assert!(
+        text(&result).contains("runs of its scene's duration_s"),
+        "{}",
+        text(&result)
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }

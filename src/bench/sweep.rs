@@ -64,13 +64,13 @@ pub fn combinations(axes: &[Axis]) -> Vec<Vec<Override>> {
     })
 }
 
-/// Run every scene at its own setting for `duration_s` on a pool of `jobs` threads (0:
-/// one per core), sampling every step; results in the order of `scenes` (a run that
-/// fails gives its error, the others go on). `done` hears each finished run, with its
-/// index, as it ends.
+/// Run every scene at its own setting for `duration_s` (default: its own `duration_s`)
+/// on a pool of `jobs` threads (0: one per core), sampling every step; results in the
+/// order of `scenes` (a run that fails gives its error, the others go on). `done` hears
+/// each finished run, with its index, as it ends.
 pub fn measure_each(
     scenes: &[Scene],
-    duration_s: f64,
+    duration_s: Option<f64>,
     jobs: usize,
     done: impl Fn(usize, &Result<Run, String>) + Sync,
 ) -> Result<Vec<Result<Run, String>>, rayon::ThreadPoolBuildError> {
@@ -81,6 +81,7 @@ pub fn measure_each(
             .enumerate()
             .map(|(i, scene)| {
                 let setting = Setting::of(scene);
+                let duration_s = duration_s.unwrap_or(scene.duration_s);
                 let run =
                     measure(scene, &setting, duration_s, setting.dt_s).map_err(|e| e.to_string());
                 done(i, &run);
@@ -121,7 +122,7 @@ mod tests {
         assert_eq!(combinations(&[]), vec![Vec::<Override>::new()]);
         // A value may be any YAML, a list included.
         let axis: Axis = "field.axis=[[0, 0, 1], [1, 0, 0]]".parse().unwrap();
-        assert_eq!(axis.changes[1].to_string(), "field.axis=[1,0,0]");
+        assert_eq!(axis.changes[1].to_string(), "field.axis=[1, 0, 0]");
     }
 
     #[test]

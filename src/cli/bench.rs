@@ -43,10 +43,7 @@ pub fn bench(
         .active;
     let mut grid = Grid::around(&scene, has_chemistry);
     if let Some(d) = args.duration_s {
-        if !(d.is_finite() && d > 0.0) {
-            return Err(format!("--duration = {d}: must be a positive number of seconds").into());
-        }
-        grid.duration_s = d;
+        grid.duration_s = super::positive_seconds("--duration", d)?;
     }
     grid.dt_s = args.dt_s.unwrap_or(grid.dt_s);
     grid.segments = args.segments.unwrap_or(grid.segments);

@@ -27,6 +27,18 @@ pub struct Cli {
     command: Command,
 }
 
+/// `value` of the flag `flag` (e.g. `--duration`), if it is a positive number of
+/// seconds; otherwise an error naming the flag and the range.
+fn positive_seconds(flag: &str, value: f64) -> Result<f64, String> {
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(format!(
+            "{flag} = {value}: must be a positive number of seconds"
+        ))
+    }
+}
+
 /// `--set KEY=VALUE`, for the commands that load scenes.
 #[derive(Debug, Args)]
 struct Changes {

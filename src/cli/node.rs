@@ -48,15 +48,16 @@ pub fn node(
         )
         .into());
     }
-    if let Some(d) = duration
-        && !(d.is_finite() && d > 0.0)
-    {
-        return Err(format!("--duration = {d}: must be a positive number of seconds").into());
+    if let Some(d) = duration {
+        super::positive_seconds("--duration", d)?;
     }
     let mut robots = Vec::with_capacity(scenes.len());
     for (i, source) in scenes.iter().enumerate() {
         let scene = source.load()?;
         let path = &source.path;
+        if !source.overrides.is_empty() {
+            eprintln!("{}: changed by {}", path.display(), source.changes());
+        }
         let ns = match namespaces.get(i) {
             Some(ns) => format!("/{}", ns.trim_matches('/')),
             None => format!(

@@ -96,12 +96,7 @@ pub fn run(
 ) -> Result<(), Box<dyn Error>> {
     let (scene, mut sim) = load(source)?;
     let path = source.path.as_path();
-    let duration_s = duration.unwrap_or(scene.duration_s);
-    if !(duration_s.is_finite() && duration_s > 0.0) {
-        return Err(
-            format!("--duration = {duration_s}: must be a positive number of seconds").into(),
-        );
-    }
+    let duration_s = super::positive_seconds("--duration", duration.unwrap_or(scene.duration_s))?;
     if !(record_hz.is_finite() && record_hz > 0.0 && record_hz <= 10_000.0) {
         return Err(format!("--record-hz = {record_hz}: must be in (0, 10000] Hz").into());
     }

@@ -37,8 +37,9 @@ pub fn serve(
         );
     }
     println!(
-        "serving \"{}\" ({pieces} pieces) on {}/{{step,reset,snapshot,restore,state}}",
+        "serving \"{}\"{} ({pieces} pieces) on {}/{{step,reset,snapshot,restore,state}}",
         loaded.name,
+        super::run::changed_by(source),
         server.names().root()
     );
     std::io::stdout().flush()?;

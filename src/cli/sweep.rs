@@ -3,13 +3,13 @@
 
 use crate::bench::Run;
 use crate::bench::sweep::{Axis, combinations, measure_each};
-use crate::scene::{Override, Scene, SceneSource};
+use crate::scene::{Override, Scene, SceneSource, listed};
 use std::error::Error;
 use std::fmt::Write as _;
 use std::path::Path;
 
-/// Run every combination of `axes` on `source`'s scene for `duration` (default: its
-/// `duration_s`) on `jobs` threads (0: one per core); print the table, write `out`.
+/// Run every combination of `axes` on `source`'s scene for `duration` (default: each
+/// changed scene's own `duration_s`) on `jobs` threads (0: one per core); print the table, write `out`.
 /// Every combination is validated before anything runs; a run that fails is reported in
 /// its row, the others go on, and the command then fails naming how many did.
 pub fn sweep(
@@ -20,27 +20,32 @@ pub fn sweep(
     out: Option<&Path>,
 ) -> Result<(), Box<dyn Error>> {
     let base = source.load()?;
-    let duration_s = duration.unwrap_or(base.duration_s);
-    if !(duration_s.is_finite() && duration_s > 0.0) {
-        return Err(
-            format!("--duration = {duration_s}: must be a positive number of seconds").into(),
-        );
+    if let Some(d) = duration {
+        super::positive_seconds("--duration", d)?;
     }
     let runs = combinations(axes);
     let scenes = runs
         .iter()
         .map(|changes| {
             let all: Vec<Override> = source.overrides.iter().chain(changes).cloned().collect();
-            Scene::load_with(&source.path, &all)
-                .map_err(|e| format!("{e} (in the run {})", shown(changes)))
+            Scene::load_with(&source.path, &all).map_err(|e| {
+                // A schema error already names the changes it is in.
+                let (e, run) = (e.to_string(), listed(changes));
+                if e.contains(&run) {
+                    e
+                } else {
+                    format!("{e} (in the run {run})")
+                }
+            })
         })
         .collect::<Result<Vec<_>, _>>()?;
+    let each = duration.map_or("its scene's duration_s".into(), |d| format!("{d} s"));
     eprintln!(
-        "sweep \"{}\": {} runs of {duration_s} s, each measured over its second half",
+        "sweep \"{}\": {} runs of {each}, each measured over the second half of its run",
         base.name,
         scenes.len()
     );
-    let results = measure_each(&scenes, duration_s, jobs, |i, result| {
+    let results = measure_each(&scenes, duration, jobs, |i, result| {
         let outcome = match result {
             Ok(run) => format!("real-time factor {:.1}", run.real_time_factor()),
             Err(e) => format!("failed: {e}"),
@@ -49,7 +54,7 @@ pub fn sweep(
             "  run {} of {} ({}): {outcome}",
             i + 1,
             runs.len(),
-            shown(&runs[i])
+            listed(&runs[i])
         );
     })?;
     print!("{}", table(axes, &runs, &results));
@@ -65,23 +70,10 @@ pub fn sweep(
     Ok(())
 }
 
-/// A run's changes as `KEY=VALUE, …`.
-fn shown(changes: &[Override]) -> String {
-    let texts: Vec<String> = changes.iter().map(|c| c.to_string()).collect();
-    texts.join(", ")
-}
-
-/// The value a change sets, as written in its KEY=VALUE.
-fn value_of(change: &Override) -> String {
-    let text = change.to_string();
-    text.split_once('=')
-        .map_or(text.clone(), |(_, v)| v.to_string())
-}
-
-/// |v| and v in mm/s.
-fn velocity_mm_per_s(run: &Run) -> (f64, [f64; 3]) {
-    let v = run.measures.mean_velocity_m_per_s.map(|c| 1e3 * c);
-    ((v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt(), v)
+/// |v| of the mean centroid velocity, m/s.
+fn mean_speed_m_per_s(run: &Run) -> f64 {
+    let v = run.measures.mean_velocity_m_per_s;
+    (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
 }
 
 fn table(axes: &[Axis], runs: &[Vec<Override>], results: &[Result<Run, String>]) -> String {
@@ -98,11 +90,12 @@ fn table(axes: &[Axis], runs: &[Vec<Override>], results: &[Result<Run, String>])
     for (changes, result) in runs.iter().zip(results) {
         out.push('|');
         for change in changes {
-            let _ = write!(out, " {} |", value_of(change));
+            let _ = write!(out, " {} |", change.value_text());
         }
         match result {
             Ok(run) => {
-                let (speed, v) = velocity_mm_per_s(run);
+                let speed = 1e3 * mean_speed_m_per_s(run);
+                let v = run.measures.mean_velocity_m_per_s.map(|c| 1e3 * c);
                 let _ = writeln!(
                     out,
                     " {speed:.4} | {:.4}, {:.4}, {:.4} | {:.3} | {:.2} | {:.1} | {:.2} |",
@@ -154,16 +147,15 @@ fn csv(axes: &[Axis], runs: &[Vec<Override>], results: &[Result<Run, String>]) -
     );
     let mut text = out.join(",") + "\n";
     for (changes, result) in runs.iter().zip(results) {
-        let mut row: Vec<String> = changes.iter().map(|c| field(&value_of(c))).collect();
+        let mut row: Vec<String> = changes.iter().map(|c| field(c.value_text())).collect();
         match result {
             Ok(run) => {
                 let m = &run.measures;
-                let (speed, _) = velocity_mm_per_s(run);
                 let v = m.mean_velocity_m_per_s;
                 let c = m.final_centroid_m;
                 row.extend(
                     [
-                        1e-3 * speed,
+                        mean_speed_m_per_s(run),
                         v[0],
                         v[1],
                         v[2],

@@ -20,11 +20,7 @@ impl Trace {
     /// Create `path` and write the header: the columns of [`HEADER`], then each limb's tip
     /// (`tip_<limb>_x_m`, `_y_m`, `_z_m`) in the order of `first`'s limbs.
     pub fn create(path: &Path, interval_s: f64, first: &Observation) -> Result<Self, String> {
-        if !(interval_s.is_finite() && interval_s > 0.0) {
-            return Err(format!(
-                "--trace-interval = {interval_s}: must be a positive number of seconds"
-            ));
-        }
+        let interval_s = super::positive_seconds("--trace-interval", interval_s)?;
         let file =
             File::create(path).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
         let mut out = BufWriter::new(file);

@@ -282,11 +282,12 @@ impl Endpoint {
     }
 
     /// For a host that advances only in its clients' calls and looks at its own stop
-    /// conditions between them: answer the waiting requests, waiting up to `idle` for one
-    /// ([`Endpoint::wait`], then [`Endpoint::poll`]); true if one was answered. Right after
-    /// an answer it does not sleep but polls for the next request for up to
-    /// [`service::POLL_BEFORE_SLEEP`] (a lockstep client's next call usually follows at
-    /// once), for at most a tick in a row, after which it waits and polls as before.
+    /// conditions between them: answer one round of waiting requests (at most one per
+    /// service, so one `step` at a time), waiting up to `idle` for one; true if one was
+    /// answered. Right after an answer it does not sleep but polls for the next request
+    /// for up to [`service::POLL_BEFORE_SLEEP`] (a lockstep client's next call usually
+    /// follows at once), for at most a tick in a row, after which it waits, drains the
+    /// notifications and sees to dead nodes first.
     pub fn serve_next(
         &mut self,
         idle: Duration,
@@ -294,10 +295,13 @@ impl Endpoint {
     ) -> Result<bool, IpcError> {
         let answering = self.answering_since.filter(|since| since.elapsed() < TICK);
         let answered = if answering.is_some() {
-            self.core.answer_soon(served)
+            self.core.answer_soon(|core| core.answer_round(served))
         } else {
             self.wait(idle)?;
-            self.poll(served)
+            self.core.drain(&self.requests);
+            let answered = self.core.answer_round(served);
+            self.core.clean_up();
+            answered
         };
         self.answering_since = answered.then(|| answering.unwrap_or_else(Instant::now));
         Ok(answered)
@@ -375,24 +379,34 @@ impl Core {
         let serving = Instant::now();
         let mut more = answered;
         while more && serving.elapsed() < TICK {
-            more = self.answer_soon(served);
+            more = self.answer_soon(|core| core.answer_all(served));
         }
         answered
     }
 
-    /// Answer the requests that come within [`service::POLL_BEFORE_SLEEP`] from now,
-    /// polling without sleeping; true if one came.
-    fn answer_soon(&mut self, served: &mut impl Served) -> bool {
-        service::poll_briefly(Instant::now(), || self.answer_all(served).then_some(())).is_some()
+    /// Call `answer` until it answers a request, polling without sleeping for up to
+    /// [`service::POLL_BEFORE_SLEEP`] from now; true if one came.
+    fn answer_soon(&mut self, mut answer: impl FnMut(&mut Self) -> bool) -> bool {
+        service::poll_briefly(Instant::now(), || answer(self).then_some(())).is_some()
     }
 
     /// [`Endpoint::poll`], the notifications coming on `requests`.
     fn poll(&mut self, requests: &Listener<ipc::Service>, served: &mut impl Served) -> bool {
-        // Drain the notifications (they only wake a waiting host).
+        self.drain(requests);
+        let answered = self.answer_all(served);
+        self.clean_up();
+        answered
+    }
+
+    /// Drain the notifications on `requests` (they only wake a waiting host).
+    fn drain(&self, requests: &Listener<ipc::Service>) {
         if let Err(e) = requests.try_wait(|_| {}) {
             eprintln!("gelsim: {}: reading request events: {e}", self.names.root());
         }
-        let answered = self.answer_all(served);
+    }
+
+    /// At most every [`CLEANUP_EVERY`], remove the resources of dead nodes of these names.
+    fn clean_up(&mut self) {
         if self.cleaned.elapsed() >= CLEANUP_EVERY {
             self.cleaned = Instant::now();
             // Idle here: no request of a dead client is held (see service::config).
@@ -404,41 +418,44 @@ impl Core {
                 );
             }
         }
+    }
+
+    /// Answer every waiting request by calling `served`, round after round
+    /// ([`Core::answer_round`]) until none is left; true if there was one.
+    fn answer_all(&mut self, served: &mut impl Served) -> bool {
+        let mut answered = false;
+        while self.answer_round(served) {
+            answered = true;
+        }
         answered
     }
 
-    /// Answer every waiting request (step first, then reset, restore, snapshot) by calling
-    /// `served`; true if there was one.
-    fn answer_all(&mut self, served: &mut impl Served) -> bool {
-        let mut answered = false;
-        loop {
-            let mut any = false;
-            let (book, observations) = (&mut self.book, &mut self.recent_observations);
-            any |= answer(&self.step.receive(), "step", observations, |r| {
-                book.on_step(served, r)
-            });
-            any |= answer(&self.reset.receive(), "reset", observations, |_| {
-                let result = served.reset();
-                book.reply(served, result)
-            });
-            any |= answer(&self.restore.receive(), "restore", observations, |r| {
-                book.on_restore(served, r)
-            });
-            any |= answer(
-                &self.snapshot.receive(),
-                "snapshot",
-                &mut self.recent_snapshots,
-                |_| book.on_snapshot(served),
-            );
-            if !any {
-                break;
-            }
-            answered = true;
-        }
-        if answered && let Err(e) = self.replied.notify() {
+    /// Answer at most one waiting request of each service (step first, then reset,
+    /// restore, snapshot) by calling `served`, and tell the clients; true if there was one.
+    /// A client's next call, sent on its reply, waits for the next round.
+    fn answer_round(&mut self, served: &mut impl Served) -> bool {
+        let mut any = false;
+        let (book, observations) = (&mut self.book, &mut self.recent_observations);
+        any |= answer(&self.step.receive(), "step", observations, |r| {
+            book.on_step(served, r)
+        });
+        any |= answer(&self.reset.receive(), "reset", observations, |_| {
+            let result = served.reset();
+            book.reply(served, result)
+        });
+        any |= answer(&self.restore.receive(), "restore", observations, |r| {
+            book.on_restore(served, r)
+        });
+        any |= answer(
+            &self.snapshot.receive(),
+            "snapshot",
+            &mut self.recent_snapshots,
+            |_| book.on_snapshot(served),
+        );
+        if any && let Err(e) = self.replied.notify() {
             eprintln!("gelsim: {}: notifying clients: {e}", self.names.root());
         }
-        answered
+        any
     }
 }
 

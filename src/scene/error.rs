@@ -73,12 +73,24 @@ impl SceneError {
         self
     }
 
-    /// A syntax error found in the scene as `overrides` changed it: says so (its position
-    /// is then unknown).
-    pub(crate) fn after(mut self, overrides: &[super::Override]) -> Self {
-        if let SceneError::Syntax { message, .. } = &mut self {
-            let changes: Vec<String> = overrides.iter().map(|o| format!("--set {o}")).collect();
-            message.push_str(&format!(", in the scene changed by {}", changes.join(" ")));
+    /// A schema error of the scene as `overrides` changed it, found in its YAML written
+    /// out again: says so, without the position in that text (which is not the file's).
+    pub(crate) fn changed_by(mut self, overrides: &[super::Override]) -> Self {
+        if let SceneError::Syntax {
+            message,
+            line,
+            column,
+            ..
+        } = &mut self
+        {
+            if let Some(at) = message.rfind(" at line ") {
+                message.truncate(at);
+            }
+            (*line, *column) = (None, None);
+            message.push_str(&format!(
+                ", in the scene as changed by {}",
+                super::overrides::listed(overrides)
+            ));
         }
         self
     }

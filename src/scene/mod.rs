@@ -35,7 +35,7 @@ pub use fluid::{BubbleSpec, CustomMedium, M3_PER_MICROLITRE, MediumSpec};
 pub use initial::Initial;
 pub use light::{Light, Spot, W_PER_M2_PER_MW_PER_CM2};
 pub use material::MaterialSpec;
-pub use overrides::Override;
+pub use overrides::{Override, listed};
 pub use robot::{Clamp, Magnetization, Robot, Strip, Walker};
 pub use solver::{Integrator, Solver};
 pub use source::SceneSource;
@@ -201,11 +201,36 @@ impl Scene {
                         message,
                     })?;
             }
-            serde_norway::from_value(document)
-                .map_err(|e| SceneError::syntax(&e).after(overrides))?
+            serde_norway::from_value(document.clone())
+                .map_err(|_| Scene::schema_error(text, &document, overrides))?
         };
         scene.validate()?;
         Ok(scene)
+    }
+
+    /// Why the scene `text` as `overrides` changed it into `document` does not fit the
+    /// schema: the file's own error (with its position) when the file alone does not fit
+    /// either, else the changed scene's, with its key path, saying it is the changed one.
+    fn schema_error(
+        text: &str,
+        document: &serde_norway::Value,
+        overrides: &[Override],
+    ) -> SceneError {
+        if let Err(e) = serde_norway::from_str::<Scene>(text) {
+            return SceneError::syntax(&e);
+        }
+        // Deserialised from text, the error carries the key path (from a value it has none).
+        let changed = serde_norway::to_string(document).unwrap_or_default();
+        match serde_norway::from_str::<Scene>(&changed) {
+            Err(e) => SceneError::syntax(&e).changed_by(overrides),
+            Ok(_) => SceneError::Override {
+                file: None,
+                message: format!(
+                    "the scene as changed by {} does not fit the schema",
+                    overrides::listed(overrides)
+                ),
+            },
+        }
     }
 
     /// Read, parse and validate a scene file; errors name the path.

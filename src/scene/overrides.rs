@@ -12,8 +12,10 @@ use serde_norway::{Mapping, Value};
 /// whether they exist); list indices must be inside the list.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Override {
-    /// As given, for messages and records.
-    text: String,
+    /// KEY as given (trimmed), for messages and records.
+    key: String,
+    /// VALUE as given (trimmed), or as [`flow`] writes a value built in code.
+    value_text: String,
     path: Vec<Step>,
     value: Value,
 }
@@ -36,7 +38,43 @@ impl fmt::Display for Step {
 
 impl fmt::Display for Override {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.text)
+        write!(f, "{}={}", self.key, self.value_text)
+    }
+}
+
+/// The changes as `KEY=VALUE, KEY=VALUE` (empty when there are none).
+pub fn listed(changes: &[Override]) -> String {
+    let texts: Vec<String> = changes.iter().map(|c| c.to_string()).collect();
+    texts.join(", ")
+}
+
+/// `value` as one line of YAML flow style (`0.5`, `.inf`, `water`, `[0, 0, 1]`,
+/// `{kind: water}`), which reads back as the same value.
+fn flow(value: &Value) -> String {
+    match value {
+        Value::Null => "null".into(),
+        Value::Bool(b) => b.to_string(),
+        Value::Number(n) => n.to_string(),
+        Value::String(text) => {
+            let plain = serde_norway::from_str::<Value>(text).ok();
+            if plain.as_ref() == Some(value) && !text.contains([',', '[', ']', '{', '}']) {
+                text.clone()
+            } else {
+                serde_json::to_string(text).unwrap_or_else(|_| format!("{text:?}"))
+            }
+        }
+        Value::Sequence(items) => {
+            let items: Vec<String> = items.iter().map(flow).collect();
+            format!("[{}]", items.join(", "))
+        }
+        Value::Mapping(map) => {
+            let entries: Vec<String> = map
+                .iter()
+                .map(|(k, v)| format!("{}: {}", flow(k), flow(v)))
+                .collect();
+            format!("{{{}}}", entries.join(", "))
+        }
+        Value::Tagged(tagged) => format!("{} {}", tagged.tag, flow(&tagged.value)),
     }
 }
 
@@ -45,12 +83,14 @@ impl FromStr for Override {
 
     /// Errors say what is wrong with `text` (the caller names the flag and the text).
     fn from_str(text: &str) -> Result<Self, String> {
-        let (key, value) = text
+        let (key, value_text) = text
             .split_once('=')
             .ok_or("expected KEY=VALUE, e.g. solver.dt_s=0.008")?;
-        let value = serde_norway::from_str(value).map_err(|e| format!("VALUE is not YAML: {e}"))?;
+        let value =
+            serde_norway::from_str(value_text).map_err(|e| format!("VALUE is not YAML: {e}"))?;
         Ok(Override {
-            text: text.to_string(),
+            key: key.trim().to_string(),
+            value_text: value_text.trim().to_string(),
             path: key_path(key)?,
             value,
         })
@@ -84,15 +124,19 @@ fn key_path(key: &str) -> Result<Vec<Step>, String> {
 }
 
 impl Override {
-    /// KEY (as in KEY=VALUE) set to `value`; shown as KEY=VALUE with VALUE in JSON (which
-    /// YAML reads).
+    /// KEY (as in KEY=VALUE) set to `value`, shown in YAML flow style.
     pub fn new(key: &str, value: Value) -> Result<Self, String> {
-        let shown = serde_json::to_string(&value).map_err(|e| e.to_string())?;
         Ok(Override {
-            text: format!("{}={shown}", key.trim()),
+            key: key.trim().to_string(),
+            value_text: flow(&value),
             path: key_path(key)?,
             value,
         })
+    }
+
+    /// VALUE as written.
+    pub fn value_text(&self) -> &str {
+        &self.value_text
     }
 
     /// Apply to a scene's YAML document.
@@ -106,7 +150,7 @@ impl Override {
                 }
                 at.trim_start_matches('.').to_string()
             };
-            let fail = |why: String| format!("--set {}: {why}", self.text);
+            let fail = |why: String| format!("the change {self}: {why}");
             node = match step {
                 Step::Key(key) => {
                     if node.is_null() {
@@ -118,6 +162,9 @@ impl Override {
                     map.entry(Value::String(key.clone())).or_insert(Value::Null)
                 }
                 Step::Index(index) => {
+                    if node.is_null() {
+                        return Err(fail(format!("{} is not in the scene", here())));
+                    }
                     let Some(list) = node.as_sequence_mut() else {
                         return Err(fail(format!("{} is not a list", here())));
                     };
@@ -174,6 +221,34 @@ mod tests {
     }
 
     #[test]
+    fn a_value_built_in_code_is_shown_as_yaml_that_reads_back_as_it() {
+        for text in [
+            "0.5",
+            ".inf",
+            "-.inf",
+            "water",
+            "\"0.5\"",
+            "\"a, b\"",
+            "[0, 0, 1]",
+            "{kind: custom, density_kg_per_m3: 1}",
+            "null",
+            "true",
+            "[[1, 2], [3]]",
+        ] {
+            let value: Value = serde_norway::from_str(text).unwrap();
+            let change = Override::new("k", value.clone()).unwrap();
+            let shown = change.value_text();
+            assert_eq!(
+                serde_norway::from_str::<Value>(shown).unwrap(),
+                value,
+                "{text} as {shown}"
+            );
+        }
+        let inf = Override::new("k", serde_norway::from_str(".inf").unwrap()).unwrap();
+        assert_eq!(inf.to_string(), "k=.inf");
+    }
+
+    #[test]
     fn a_bad_change_names_itself_and_the_part_that_failed() {
         let doc = "solver: {dt_s: 0.004}\nlights: [{name: a}]\n";
         assert_eq!(
@@ -182,15 +257,19 @@ mod tests {
         );
         assert_eq!(
             applied(doc, "lights[2].name=b").unwrap_err(),
-            "--set lights[2].name=b: lights has no index 2 (indices 0 to 0)"
+            "the change lights[2].name=b: lights has no index 2 (indices 0 to 0)"
         );
         assert_eq!(
             applied(doc, "solver.dt_s.x=1").unwrap_err(),
-            "--set solver.dt_s.x=1: solver.dt_s is not a mapping of keys"
+            "the change solver.dt_s.x=1: solver.dt_s is not a mapping of keys"
         );
         assert_eq!(
             applied(doc, "solver[0]=1").unwrap_err(),
-            "--set solver[0]=1: solver is not a list"
+            "the change solver[0]=1: solver is not a list"
+        );
+        assert_eq!(
+            applied(doc, "lightz[0].name=b").unwrap_err(),
+            "the change lightz[0].name=b: lightz is not in the scene"
         );
         assert_eq!(
             applied(doc, "lights[x].name=b").unwrap_err(),

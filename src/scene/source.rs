@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use super::{Override, Scene, SceneError};
+use super::{Override, Scene, SceneError, listed};
 
 /// A scene file and the changes (`--set KEY=VALUE`, in order) made to it before it is
 /// validated.
@@ -15,28 +15,14 @@ pub struct SceneSource {
 }
 
 impl SceneSource {
-    /// The file as it is written.
-    pub fn file(path: impl Into<PathBuf>) -> Self {
-        SceneSource {
-            path: path.into(),
-            overrides: Vec::new(),
-        }
-    }
-
     /// Read, change, parse and validate the scene ([`Scene::load_with`]).
     pub fn load(&self) -> Result<Scene, SceneError> {
         Scene::load_with(&self.path, &self.overrides)
     }
 
-    /// The changes as they were given, `--set KEY=VALUE` each, space-separated (empty
-    /// when there are none).
+    /// The changes as `KEY=VALUE, KEY=VALUE` (empty when there are none).
     pub fn changes(&self) -> String {
-        let changes: Vec<String> = self
-            .overrides
-            .iter()
-            .map(|o| format!("--set {o}"))
-            .collect();
-        changes.join(" ")
+        listed(&self.overrides)
     }
 
     /// The scene text to keep with a record of a run of `scene` (loaded from here): the
