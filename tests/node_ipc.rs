@@ -166,16 +166,14 @@ fn a_dds_peer_sees_the_stepped_clock_and_pose_and_a_field_topic_command_applies_
     // The peer joins now, listens, and sends a constant 12 mT field along z on the ROS
     // topic until the node's subscription has matched for 200 ms.
     let out = dir.join("peer.json");
+    let ready = dir.join("peer.ready");
     let peer = Command::new(&python)
         .arg(Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/ros_peer/peer.py"))
-        .args([
-            "--domain",
-            &d.to_string(),
-            "--ns",
-            "/robot",
-            "--seconds",
-            "9",
-        ])
+        .args(["--domain", &d.to_string(), "--ns", "/robot"])
+        // Until the last stepped /clock (and half a second for the rest), however long
+        // its start takes on a loaded machine.
+        .args(["--seconds", "60", "--until-stamp", "0.5", "--ready-file"])
+        .arg(&ready)
         .args([
             "--field",
             r#"{"field": {"kind": "CONSTANT", "offset_t": [0, 0, 0.012]}}"#,
@@ -185,8 +183,17 @@ fn a_dds_peer_sees_the_stepped_clock_and_pose_and_a_field_topic_command_applies_
         .arg(&out)
         .spawn()
         .unwrap();
-    // Nobody steps for 4 s of wall time (the peer's start, discovery and command).
-    std::thread::sleep(Duration::from_secs(4));
+    // Nobody steps until the peer has sent its command (its start and discovery take
+    // seconds), and 0.2 s more for the sample to arrive.
+    let waiting = Instant::now();
+    while !ready.exists() {
+        assert!(
+            waiting.elapsed() < CONNECT,
+            "the peer never sent its command"
+        );
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    std::thread::sleep(Duration::from_millis(200));
     let idle: Vec<Observation> = std::iter::from_fn(|| stream.try_next().unwrap()).collect();
     assert!(
         idle.iter().all(|o| o.time_s == first.time_s),

@@ -53,6 +53,7 @@ import math
 import os
 import sys
 import time
+from pathlib import Path
 
 OUTPUT_FORMAT = """\
 OUTPUT FORMAT (result.json; every non-finite float is written as null):
@@ -88,6 +89,9 @@ OUTPUT FORMAT (result.json; every non-finite float is written as null):
   "errors": [str, ...]                 # samples that failed to decode, etc.
 }
 """
+
+# How long --until-stamp keeps listening after its sample, s.
+UNTIL_STAMP_GRACE_S = 0.5
 
 LOOPBACK_CONFIG = """<CycloneDDS><Domain id="any"><General>
 <Interfaces><NetworkInterface name="lo"/></Interfaces>
@@ -404,6 +408,8 @@ def run(args) -> dict:
             )
             if now >= args.publish_for or settled:
                 done_publishing = True
+                if args.ready_file:
+                    Path(args.ready_file).write_text(f"{now}\n")
             else:
                 for command in commands:
                     command.write()
@@ -433,8 +439,10 @@ def run(args) -> dict:
                     }
                 )
                 entry["count"] += 1
-        reached = args.until_stamp is not None and latest_stamp >= args.until_stamp
-        if (now >= deadline or reached) and done_publishing:
+        if args.until_stamp is not None and latest_stamp >= args.until_stamp:
+            # What the node sent with that sample is still on its way: a grace period.
+            deadline = min(deadline, now + UNTIL_STAMP_GRACE_S)
+        if now >= deadline and done_publishing:
             break
         time.sleep(0.01)
 
@@ -460,8 +468,11 @@ def parse_args(argv=None):
     parser.add_argument("--ns", default="", help="node namespace, e.g. /walker1")
     parser.add_argument("--seconds", type=float, required=True, help="how long to listen")
     parser.add_argument("--until-stamp", type=float,
-                        help="stop listening earlier, once a sample stamped at this sim time "
-                             "or later has arrived, s")
+                        help="stop listening earlier, half a second after a sample stamped "
+                             "at this sim time or later has arrived, s")
+    parser.add_argument("--ready-file",
+                        help="write this file once the commands are sent (matched for 200 ms) "
+                             "or --publish-for has passed")
     parser.add_argument("--field", help="FieldCommand as JSON")
     parser.add_argument("--light", help="LightCommand as JSON")
     parser.add_argument("--magnetic-field", help="MagneticField x,y,z in T")
