@@ -180,3 +180,63 @@ fn a_swept_duration_is_each_runs_own() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// `--from` sets where every run's measuring window starts: from 0, the mean velocity is
+/// the whole run's displacement over its duration (the initial state included), and a
+/// window past the run's end is refused before anything runs.
+#[test]
+fn the_window_starts_where_from_says() {
+    let dir = scratch("sweep", "from");
+    let (out, trace) = (dir.join("sweep.csv"), dir.join("trace.csv"));
+    let result = gelsim()
+        .args(["sweep", CANTILEVER, "--duration", "0.05", "--from", "0"])
+        .args(["--vary", "robot.segments=[20]", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(result.status.success(), "{}", text(&result));
+    let (header, rows) = read_csv(&out);
+    let cell = |name: &str| -> f64 {
+        rows[0][header.iter().position(|h| h == name).unwrap()]
+            .parse()
+            .unwrap()
+    };
+    let run = gelsim()
+        .args(["run", CANTILEVER, "--duration", "0.05", "--trace"])
+        .arg(&trace)
+        .output()
+        .unwrap();
+    assert!(run.status.success(), "{}", text(&run));
+    let first_row: Vec<f64> = std::fs::read_to_string(&trace)
+        .unwrap()
+        .lines()
+        .nth(1)
+        .unwrap()
+        .split(',')
+        .take(4)
+        .map(|c| c.parse().unwrap())
+        .collect();
+    assert_eq!(first_row[0], 0.0);
+    // Over 0.05 s the centroid moves millimetres; the two agree to the rounding of the
+    // division and product (1e-15 of it).
+    let moved = cell("final_z_m") - first_row[3];
+    assert!(moved.abs() > 1e-6, "{moved}");
+    let from_speed = cell("mean_vz_m_per_s") * 0.05;
+    assert!(
+        (from_speed - moved).abs() <= 1e-12 * moved.abs().max(1e-6),
+        "{from_speed} against {moved}"
+    );
+    let stderr = failing_sweep(&[
+        "--duration",
+        "0.05",
+        "--from",
+        "0.05",
+        "--vary",
+        "robot.segments=[20]",
+    ]);
+    assert!(
+        stderr.contains("--from = 0.05: must be in [0, 0.05) s, within the run"),
+        "{stderr}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

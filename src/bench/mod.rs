@@ -7,6 +7,7 @@ pub mod plot;
 pub mod sweep;
 
 use crate::scene::{Robot, Scene};
+use crate::sim::observation::Observation;
 use crate::sim::{SimError, Simulation};
 use serde::Serialize;
 use std::time::Instant;
@@ -162,7 +163,8 @@ pub fn with_setting(scene: &Scene, setting: &Setting) -> Scene {
     s
 }
 
-/// Observables of one run: the second half of the run is the measuring window.
+/// Observables of one run over its measuring window (the second half of the run unless
+/// [`measure_from`] says otherwise).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Measures {
     /// Half the peak-to-peak leg span over the window, m.
@@ -208,31 +210,48 @@ impl Run {
     }
 }
 
-/// Run `scene` at `setting` for `duration_s`, sampling every `sample_s`.
+/// Run `scene` at `setting` for `duration_s`, sampling every `sample_s`, and measure it
+/// over the second half of the run.
 pub fn measure(
     scene: &Scene,
     setting: &Setting,
     duration_s: f64,
     sample_s: f64,
 ) -> Result<Run, SimError> {
+    measure_from(scene, setting, duration_s, sample_s, 0.5 * duration_s)
+}
+
+/// [`measure`] over the window from `window_start_s` to the end of the run, s.
+pub fn measure_from(
+    scene: &Scene,
+    setting: &Setting,
+    duration_s: f64,
+    sample_s: f64,
+    window_start_s: f64,
+) -> Result<Run, SimError> {
     let mut sim = Simulation::from_scene(&with_setting(scene, setting))?;
     let every = (sample_s / setting.dt_s).round().max(1.0) as u64;
-    let window_start_s = 0.5 * duration_s;
     let mut span = (f64::INFINITY, f64::NEG_INFINITY);
     let mut spans_m = Vec::new();
     let mut window_start_centroid = None;
+    let mut sample = |o: Observation| {
+        window_start_centroid.get_or_insert(o.centroid_m);
+        span = (span.0.min(o.leg_span_m), span.1.max(o.leg_span_m));
+        spans_m.push(o.leg_span_m);
+    };
+    // A window from the start takes in the initial state (the steps are sampled after
+    // they are taken).
+    if window_start_s < 0.5 * setting.dt_s {
+        sample(sim.observe());
+    }
     let mut steps = 0u64;
     let cpu0 = thread_cpu_s();
     let wall0 = Instant::now();
     sim.run_until(duration_s, |sim| {
         steps += 1;
-        if !steps.is_multiple_of(every) || sim.time_s() + 0.5 * setting.dt_s < window_start_s {
-            return;
+        if steps.is_multiple_of(every) && sim.time_s() + 0.5 * setting.dt_s >= window_start_s {
+            sample(sim.observe());
         }
-        let o = sim.observe();
-        window_start_centroid.get_or_insert(o.centroid_m);
-        span = (span.0.min(o.leg_span_m), span.1.max(o.leg_span_m));
-        spans_m.push(o.leg_span_m);
     })?;
     let wall_s = wall0.elapsed().as_secs_f64();
     let cpu_s = cpu0.zip(thread_cpu_s()).map(|(a, b)| b - a);

@@ -6,7 +6,7 @@ use std::str::FromStr;
 use rayon::prelude::*;
 use serde_norway::Value;
 
-use super::{Run, Setting, measure};
+use super::{Run, Setting, measure_from};
 use crate::scene::{Override, Scene};
 
 /// One swept key and its values, from `KEY=[V1, V2, …]` (a YAML list; each value any
@@ -64,13 +64,37 @@ pub fn combinations(axes: &[Axis]) -> Vec<Vec<Override>> {
     })
 }
 
-/// Run every scene at its own setting for `duration_s` (default: its own `duration_s`)
-/// on a pool of `jobs` threads (0: one per core), sampling every step; results in the
-/// order of `scenes` (a run that fails gives its error, the others go on). `done` hears
-/// each finished run, with its index, as it ends.
+/// When a sweep's runs end and where their measuring windows start.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Span {
+    /// Sim time of every run, s (`None`: each scene's own `duration_s`).
+    pub duration_s: Option<f64>,
+    /// Start of every measuring window, s (`None`: half the run's duration).
+    pub window_from_s: Option<f64>,
+}
+
+impl Span {
+    /// The duration and window start of a run of `scene`, s; an error naming the flag
+    /// when the window would be empty.
+    pub fn of(&self, scene: &Scene) -> Result<(f64, f64), String> {
+        let duration = self.duration_s.unwrap_or(scene.duration_s);
+        let from = self.window_from_s.unwrap_or(0.5 * duration);
+        if !(0.0..duration).contains(&from) {
+            return Err(format!(
+                "--from = {from}: must be in [0, {duration}) s, within the run"
+            ));
+        }
+        Ok((duration, from))
+    }
+}
+
+/// Run every scene at its own setting over `span` on a pool of `jobs` threads (0: one
+/// per core), sampling every step; results in the order of `scenes` (a run that fails
+/// gives its error, the others go on). `done` hears each finished run, with its index,
+/// as it ends. Check each scene with [`Span::of`] first.
 pub fn measure_each(
     scenes: &[Scene],
-    duration_s: Option<f64>,
+    span: Span,
     jobs: usize,
     done: impl Fn(usize, &Result<Run, String>) + Sync,
 ) -> Result<Vec<Result<Run, String>>, rayon::ThreadPoolBuildError> {
@@ -81,9 +105,10 @@ pub fn measure_each(
             .enumerate()
             .map(|(i, scene)| {
                 let setting = Setting::of(scene);
-                let duration_s = duration_s.unwrap_or(scene.duration_s);
-                let run =
-                    measure(scene, &setting, duration_s, setting.dt_s).map_err(|e| e.to_string());
+                let run = span.of(scene).and_then(|(duration_s, from_s)| {
+                    measure_from(scene, &setting, duration_s, setting.dt_s, from_s)
+                        .map_err(|e| e.to_string())
+                });
                 done(i, &run);
                 run
             })

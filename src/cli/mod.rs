@@ -11,7 +11,7 @@ mod serve;
 mod sweep;
 mod trace;
 
-use crate::bench::sweep::Axis;
+use crate::bench::sweep::{Axis, Span};
 use crate::ros::node::{IpcConfig, RecordTo};
 use crate::scene::{Override, SceneSource};
 use crate::view;
@@ -245,6 +245,9 @@ enum Command {
         /// Sim time of every run, s (default: the scene's duration_s).
         #[arg(long)]
         duration: Option<f64>,
+        /// Start of every run's measuring window, s (default: half the run).
+        #[arg(long)]
+        from: Option<f64>,
         /// Runs at a time (0: one per core).
         #[arg(long, default_value_t = 0)]
         jobs: usize,
@@ -294,9 +297,19 @@ pub fn main() -> ExitCode {
             changes,
             vary,
             duration,
+            from,
             jobs,
             out,
-        } => sweep::sweep(&changes.to(scene), &vary, duration, jobs, out.as_deref()),
+        } => sweep::sweep(
+            &changes.to(scene),
+            &vary,
+            Span {
+                duration_s: duration,
+                window_from_s: from,
+            },
+            jobs,
+            out.as_deref(),
+        ),
         Command::Replay {
             file,
             rrd,

@@ -2,25 +2,25 @@
 //! a table on stdout and, with `--out`, a CSV.
 
 use crate::bench::Run;
-use crate::bench::sweep::{Axis, combinations, measure_each};
+use crate::bench::sweep::{Axis, Span, combinations, measure_each};
 use crate::scene::{Override, Scene, SceneSource, listed};
 use std::error::Error;
 use std::fmt::Write as _;
 use std::path::Path;
 
-/// Run every combination of `axes` on `source`'s scene for `duration` (default: each
-/// changed scene's own `duration_s`) on `jobs` threads (0: one per core); print the table, write `out`.
-/// Every combination is validated before anything runs; a run that fails is reported in
-/// its row, the others go on, and the command then fails naming how many did.
+/// Run every combination of `axes` on `source`'s scene over `span` on `jobs` threads
+/// (0: one per core); print the table, write `out`. Every combination is validated
+/// before anything runs; a run that fails is reported in its row, the others go on, and
+/// the command then fails naming how many did.
 pub fn sweep(
     source: &SceneSource,
     axes: &[Axis],
-    duration: Option<f64>,
+    span: Span,
     jobs: usize,
     out: Option<&Path>,
 ) -> Result<(), Box<dyn Error>> {
     let base = source.load()?;
-    if let Some(d) = duration {
+    if let Some(d) = span.duration_s {
         super::positive_seconds("--duration", d)?;
     }
     let runs = combinations(axes);
@@ -28,24 +28,34 @@ pub fn sweep(
         .iter()
         .map(|changes| {
             let all: Vec<Override> = source.overrides.iter().chain(changes).cloned().collect();
-            Scene::load_with(&source.path, &all).map_err(|e| {
-                // A schema error already names the changes it is in.
-                let (e, run) = (e.to_string(), listed(changes));
-                if e.contains(&run) {
-                    e
-                } else {
-                    format!("{e} (in the run {run})")
-                }
-            })
+            let scene = Scene::load_with(&source.path, &all).map_err(|e| e.to_string());
+            scene
+                .and_then(|scene| span.of(&scene).map(|_| scene))
+                .map_err(|e| {
+                    // A schema error already names the changes it is in.
+                    let run = listed(changes);
+                    if e.contains(&run) {
+                        e
+                    } else {
+                        format!("{e} (in the run {run})")
+                    }
+                })
         })
         .collect::<Result<Vec<_>, _>>()?;
-    let each = duration.map_or("its scene's duration_s".into(), |d| format!("{d} s"));
+    let each = span
+        .duration_s
+        .map_or("its scene's duration_s".into(), |d| format!("{d} s"));
+    let window = span
+        .window_from_s
+        .map_or("the second half of its run".into(), |s| {
+            format!("{s} s to its end")
+        });
     eprintln!(
-        "sweep \"{}\": {} runs of {each}, each measured over the second half of its run",
+        "sweep \"{}\": {} runs of {each}, each measured from {window}",
         base.name,
         scenes.len()
     );
-    let results = measure_each(&scenes, duration, jobs, |i, result| {
+    let results = measure_each(&scenes, span, jobs, |i, result| {
         let outcome = match result {
             Ok(run) => format!("real-time factor {:.1}", run.real_time_factor()),
             Err(e) => format!("failed: {e}"),
