@@ -217,13 +217,14 @@ fn the_window_starts_where_from_says() {
         .map(|c| c.parse().unwrap())
         .collect();
     assert_eq!(first_row[0], 0.0);
-    // Over 0.05 s the centroid moves millimetres; the two agree to the rounding of the
-    // division and product (1e-15 of it).
+    // Over 0.05 s the centroid rises ≈ 0.66 mm. The two agree to rounding: the sim
+    // clock's sum of 50 steps differs from 0.05 s by a few ulps, the division and the
+    // product add a few more (3 ulps, 6.5e-16, measured); 1e-14 is tens of ulps.
     let moved = cell("final_z_m") - first_row[3];
     assert!(moved.abs() > 1e-6, "{moved}");
     let from_speed = cell("mean_vz_m_per_s") * 0.05;
     assert!(
-        (from_speed - moved).abs() <= 1e-12 * moved.abs().max(1e-6),
+        (from_speed - moved).abs() <= 1e-14 * moved.abs(),
         "{from_speed} against {moved}"
     );
     let stderr = failing_sweep(&[

@@ -86,16 +86,39 @@ fn mean_speed_m_per_s(run: &Run) -> f64 {
     (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
 }
 
+/// The table's columns after the swept keys.
+const TABLE_COLUMNS: [&str; 6] = [
+    "mean speed (mm/s)",
+    "mean velocity x, y, z (mm/s)",
+    "leg-span amplitude (µm)",
+    "final heading (deg)",
+    "real-time factor",
+    "Newton/step",
+];
+
+/// The CSV's measured columns after the swept keys (then `error`).
+const CSV_COLUMNS: [&str; 12] = [
+    "mean_speed_m_per_s",
+    "mean_vx_m_per_s",
+    "mean_vy_m_per_s",
+    "mean_vz_m_per_s",
+    "leg_span_amplitude_m",
+    "leg_span_fundamental_m",
+    "final_x_m",
+    "final_y_m",
+    "final_z_m",
+    "final_heading_rad",
+    "real_time_factor",
+    "newton_per_step",
+];
+
 fn table(axes: &[Axis], runs: &[Vec<Override>], results: &[Result<Run, String>]) -> String {
     let mut out = String::from("|");
-    for axis in axes {
-        let _ = write!(out, " {} |", axis.key);
+    for name in axes.iter().map(|a| a.key.as_str()).chain(TABLE_COLUMNS) {
+        let _ = write!(out, " {name} |");
     }
-    out.push_str(
-        " mean speed (mm/s) | mean velocity x, y, z (mm/s) | leg-span amplitude (µm) | \
-         final heading (deg) | real-time factor | Newton/step |\n|",
-    );
-    out.push_str(&"---|".repeat(axes.len() + 6));
+    out.push_str("\n|");
+    out.push_str(&"---|".repeat(axes.len() + TABLE_COLUMNS.len()));
     out.push('\n');
     for (changes, result) in runs.iter().zip(results) {
         out.push('|');
@@ -119,7 +142,8 @@ fn table(axes: &[Axis], runs: &[Vec<Override>], results: &[Result<Run, String>])
                 );
             }
             Err(e) => {
-                let _ = writeln!(out, " failed: {} |{}", e.replace('|', "/"), " |".repeat(5));
+                let rest = " |".repeat(TABLE_COLUMNS.len() - 1);
+                let _ = writeln!(out, " failed: {} |{rest}", e.replace('|', "/"));
             }
         }
     }
@@ -136,26 +160,9 @@ fn field(text: &str) -> String {
 }
 
 fn csv(axes: &[Axis], runs: &[Vec<Override>], results: &[Result<Run, String>]) -> String {
-    let mut out: Vec<String> = axes.iter().map(|a| field(&a.key)).collect();
-    out.extend(
-        [
-            "mean_speed_m_per_s",
-            "mean_vx_m_per_s",
-            "mean_vy_m_per_s",
-            "mean_vz_m_per_s",
-            "leg_span_amplitude_m",
-            "leg_span_fundamental_m",
-            "final_x_m",
-            "final_y_m",
-            "final_z_m",
-            "final_heading_rad",
-            "real_time_factor",
-            "newton_per_step",
-            "error",
-        ]
-        .map(String::from),
-    );
-    let mut text = out.join(",") + "\n";
+    let mut header: Vec<String> = axes.iter().map(|a| field(&a.key)).collect();
+    header.extend(CSV_COLUMNS.iter().chain(&["error"]).map(|c| c.to_string()));
+    let mut text = header.join(",") + "\n";
     for (changes, result) in runs.iter().zip(results) {
         let mut row: Vec<String> = changes.iter().map(|c| field(c.value_text())).collect();
         match result {
@@ -163,27 +170,25 @@ fn csv(axes: &[Axis], runs: &[Vec<Override>], results: &[Result<Run, String>]) -
                 let m = &run.measures;
                 let v = m.mean_velocity_m_per_s;
                 let c = m.final_centroid_m;
-                row.extend(
-                    [
-                        mean_speed_m_per_s(run),
-                        v[0],
-                        v[1],
-                        v[2],
-                        m.leg_span_amplitude_m,
-                        m.leg_span_fundamental_m.unwrap_or(f64::NAN),
-                        c[0],
-                        c[1],
-                        c[2],
-                        m.final_heading_rad,
-                        run.real_time_factor(),
-                        run.newton_per_step,
-                    ]
-                    .map(|x| x.to_string()),
-                );
+                let measured: [f64; CSV_COLUMNS.len()] = [
+                    mean_speed_m_per_s(run),
+                    v[0],
+                    v[1],
+                    v[2],
+                    m.leg_span_amplitude_m,
+                    m.leg_span_fundamental_m.unwrap_or(f64::NAN),
+                    c[0],
+                    c[1],
+                    c[2],
+                    m.final_heading_rad,
+                    run.real_time_factor(),
+                    run.newton_per_step,
+                ];
+                row.extend(measured.map(|x| x.to_string()));
                 row.push(String::new());
             }
             Err(e) => {
-                row.extend(std::iter::repeat_n(String::new(), 12));
+                row.extend(std::iter::repeat_n(String::new(), CSV_COLUMNS.len()));
                 row.push(field(e));
             }
         }
