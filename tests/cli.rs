@@ -339,6 +339,20 @@ fn bench_measures_against_the_reference_it_is_given() {
         stderr.contains("--within = 0: must be a positive percentage"),
         "{stderr}"
     );
+    // A step the scene refuses names the run and the flags it came from, and nothing
+    // is written.
+    let bad = bench_cantilever(&dir, &["--dt", "2"]);
+    let stderr = String::from_utf8_lossy(&bad.stderr);
+    assert!(!bad.status.success());
+    assert!(
+        stderr.contains("the run at dt 2 s, 10 segments, 40 layers (from --dt, --segments")
+            && stderr.contains("solver.dt_s = 2: must be in (1e-7, 1] s"),
+        "{stderr}"
+    );
+    assert!(
+        !dir.exists(),
+        "nothing is written before the grid is checked"
+    );
 }
 
 /// `--trace` writes one row per interval from t = 0, with every limb's tip after the

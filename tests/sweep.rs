@@ -58,11 +58,15 @@ fn each_row_is_the_run_of_its_values_whatever_the_jobs() {
     assert_eq!(rows.len(), 2);
     let column = |name: &str| header.iter().position(|h| h == name).unwrap();
     // Every column but the timing is the same on one thread and on two.
-    let timing = column("real_time_factor");
+    let timing = ["real_time_factor", "wall_s", "cpu_s"].map(column);
     let (_, rows_one) = read_csv(&one);
     for (a, b) in rows.iter().zip(&rows_one) {
         for (k, (x, y)) in a.iter().zip(b).enumerate() {
-            assert!(k == timing || x == y, "{}: {x} against {y}", header[k]);
+            assert!(
+                timing.contains(&k) || x == y,
+                "{}: {x} against {y}",
+                header[k]
+            );
         }
     }
     for (row, frequency) in rows.iter().zip(["0.5", "0.7"]) {
@@ -181,41 +185,61 @@ fn a_swept_duration_is_each_runs_own() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
-/// `--from` sets where every run's measuring window starts: from 0, the mean velocity is
-/// the whole run's displacement over its duration (the initial state included), and a
-/// window past the run's end is refused before anything runs.
-#[test]
-fn the_window_starts_where_from_says() {
-    let dir = scratch("sweep", "from");
-    let (out, trace) = (dir.join("sweep.csv"), dir.join("trace.csv"));
+/// A cell of the one-run sweep of the cantilever over 0.05 s measured from `from` s.
+fn cantilever_measured_from(from: &str, dir: &Path) -> impl Fn(&str) -> f64 {
+    let out = dir.join(format!("sweep-from-{from}.csv"));
     let result = gelsim()
-        .args(["sweep", CANTILEVER, "--duration", "0.05", "--from", "0"])
+        .args(["sweep", CANTILEVER, "--duration", "0.05", "--from", from])
         .args(["--vary", "robot.segments=[20]", "--out"])
         .arg(&out)
         .output()
         .unwrap();
     assert!(result.status.success(), "{}", text(&result));
     let (header, rows) = read_csv(&out);
-    let cell = |name: &str| -> f64 {
+    move |name: &str| {
         rows[0][header.iter().position(|h| h == name).unwrap()]
             .parse()
             .unwrap()
-    };
+    }
+}
+
+/// The first four columns (time, centroid) of every row of the cantilever's trace over
+/// 0.05 s, a row every `interval` s.
+fn cantilever_trace(interval: &str, dir: &Path) -> Vec<[f64; 4]> {
+    let trace = dir.join(format!("trace-{interval}.csv"));
     let run = gelsim()
-        .args(["run", CANTILEVER, "--duration", "0.05", "--trace"])
+        .args([
+            "run",
+            CANTILEVER,
+            "--duration",
+            "0.05",
+            "--trace-interval",
+            interval,
+        ])
+        .arg("--trace")
         .arg(&trace)
         .output()
         .unwrap();
     assert!(run.status.success(), "{}", text(&run));
-    let first_row: Vec<f64> = std::fs::read_to_string(&trace)
+    std::fs::read_to_string(&trace)
         .unwrap()
         .lines()
-        .nth(1)
-        .unwrap()
-        .split(',')
-        .take(4)
-        .map(|c| c.parse().unwrap())
-        .collect();
+        .skip(1)
+        .map(|l| {
+            let cells: Vec<f64> = l.split(',').take(4).map(|c| c.parse().unwrap()).collect();
+            [cells[0], cells[1], cells[2], cells[3]]
+        })
+        .collect()
+}
+
+/// `--from` sets where every run's measuring window starts: from 0, the mean velocity is
+/// the whole run's displacement over its duration (the initial state included), and a
+/// window past the run's end is refused before anything runs.
+#[test]
+fn the_window_starts_where_from_says() {
+    let dir = scratch("sweep", "from");
+    let cell = cantilever_measured_from("0", &dir);
+    let first_row = cantilever_trace("0.1", &dir)[0];
     assert_eq!(first_row[0], 0.0);
     // Over 0.05 s the centroid rises ≈ 0.66 mm. The two agree to rounding: the sim
     // clock's sum of 50 steps differs from 0.05 s by a few ulps, the division and the
@@ -236,8 +260,30 @@ fn the_window_starts_where_from_says() {
         "robot.segments=[20]",
     ]);
     assert!(
-        stderr.contains("--from = 0.05: must be in [0, 0.05) s, within the run"),
+        stderr.contains(
+            "--from = 0.05: must be in [0, 0.0495] s, so that the window holds at least one \
+             step (dt 0.001 s) of the 0.05 s run"
+        ),
         "{stderr}"
     );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// A window that starts between two steps is measured from its first sample (the step
+/// nearest its start), and the velocity is over the time from that sample to the end:
+/// from 0.0493 s of a 0.05 s run at 1 ms steps, the last step's displacement over 1 ms
+/// (dividing by the 0.7 ms the flag names would make it 1/0.7 as large).
+#[test]
+fn a_window_between_steps_is_timed_from_its_first_sample() {
+    let dir = scratch("sweep", "between");
+    let vz = cantilever_measured_from("0.0493", &dir)("mean_vz_m_per_s");
+    let rows = cantilever_trace("0.001", &dir);
+    let (before, last) = (rows[rows.len() - 2], rows[rows.len() - 1]);
+    // The two rows are the last two steps (the clock's sums of 49 and 50 steps).
+    assert!((last[0] - 0.05).abs() < 1e-12 && (before[0] - 0.049).abs() < 1e-12);
+    let expected = (last[3] - before[3]) / (last[0] - before[0]);
+    // The same states at the same times (the trace writes round-trip digits), the same
+    // arithmetic: equal to the bit.
+    assert_eq!(vz, expected);
     std::fs::remove_dir_all(&dir).unwrap();
 }

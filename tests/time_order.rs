@@ -137,7 +137,7 @@ fn shipped_walker_time_step_error_is_within_two_percent() {
             segments: 6,
             layers: 40,
         };
-        measure(&scene, &setting, scene.duration_s, 0.01)
+        measure(&scene, &setting, scene.duration_s, 0.01, &|_| {})
             .unwrap()
             .measures
     };

@@ -24,6 +24,12 @@ pub struct Setting {
 }
 
 impl Setting {
+    /// What a second of sim time costs at this setting, relative to others: steps ×
+    /// segments (a step's cost is about linear in the segments; README "Step cost").
+    pub fn relative_cost_per_s(&self) -> f64 {
+        f64::from(self.segments) / self.dt_s
+    }
+
     /// The scene's own resolution.
     pub fn of(scene: &Scene) -> Self {
         Setting {
@@ -105,6 +111,16 @@ impl Grid {
         out
     }
 
+    /// Every setting [`work_precision`] runs, in its order: the reference, its checks,
+    /// then the grid's.
+    pub fn runs(&self) -> Vec<Setting> {
+        let checks = self.reference_checks.iter().map(|(_, setting)| *setting);
+        std::iter::once(self.reference)
+            .chain(checks)
+            .chain(self.settings())
+            .collect()
+    }
+
     /// Sample interval of the observables: the largest step, so that every run (and the
     /// reference) samples at the same sim times, s.
     pub fn sample_interval_s(&self) -> f64 {
@@ -183,6 +199,14 @@ pub struct Measures {
     pub final_tips_m: Vec<[f64; 3]>,
 }
 
+impl Measures {
+    /// |v| of the mean centroid velocity, m/s.
+    pub fn mean_speed_m_per_s(&self) -> f64 {
+        let v = self.mean_velocity_m_per_s;
+        (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
+    }
+}
+
 /// One timed run.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Run {
@@ -199,6 +223,8 @@ pub struct Run {
     pub cpu_s: Option<f64>,
     /// Mean Newton iterations per step.
     pub newton_per_step: f64,
+    /// Steps whose Newton iteration did not converge (taken regularised or retaken).
+    pub unconverged_steps: u64,
     /// What it measured.
     pub measures: Measures,
 }
@@ -210,15 +236,26 @@ impl Run {
     }
 }
 
+/// Hears the sim time each step of a run advanced, s (progress across runs).
+pub type OnStep<'a> = &'a (dyn Fn(f64) + Sync);
+
 /// Run `scene` at `setting` for `duration_s`, sampling every `sample_s`, and measure it
-/// over the second half of the run.
+/// over the second half of the run; `stepped` hears every step.
 pub fn measure(
     scene: &Scene,
     setting: &Setting,
     duration_s: f64,
     sample_s: f64,
+    stepped: OnStep,
 ) -> Result<Run, SimError> {
-    measure_from(scene, setting, duration_s, sample_s, 0.5 * duration_s)
+    measure_from(
+        scene,
+        setting,
+        duration_s,
+        sample_s,
+        0.5 * duration_s,
+        stepped,
+    )
 }
 
 /// [`measure`] over the window from `window_start_s` to the end of the run, s.
@@ -228,14 +265,15 @@ pub fn measure_from(
     duration_s: f64,
     sample_s: f64,
     window_start_s: f64,
+    stepped: OnStep,
 ) -> Result<Run, SimError> {
     let mut sim = Simulation::from_scene(&with_setting(scene, setting))?;
     let every = (sample_s / setting.dt_s).round().max(1.0) as u64;
     let mut span = (f64::INFINITY, f64::NEG_INFINITY);
     let mut spans_m = Vec::new();
-    let mut window_start_centroid = None;
+    let mut window_start = None;
     let mut sample = |o: Observation| {
-        window_start_centroid.get_or_insert(o.centroid_m);
+        window_start.get_or_insert((o.time_s, o.centroid_m));
         span = (span.0.min(o.leg_span_m), span.1.max(o.leg_span_m));
         spans_m.push(o.leg_span_m);
     };
@@ -247,7 +285,10 @@ pub fn measure_from(
     let mut steps = 0u64;
     let cpu0 = thread_cpu_s();
     let wall0 = Instant::now();
+    let mut stepped_to_s = sim.time_s();
     sim.run_until(duration_s, |sim| {
+        stepped(sim.time_s() - stepped_to_s);
+        stepped_to_s = sim.time_s();
         steps += 1;
         if steps.is_multiple_of(every) && sim.time_s() + 0.5 * setting.dt_s >= window_start_s {
             sample(sim.observe());
@@ -256,8 +297,10 @@ pub fn measure_from(
     let wall_s = wall0.elapsed().as_secs_f64();
     let cpu_s = cpu0.zip(thread_cpu_s()).map(|(a, b)| b - a);
     let end = sim.observe();
-    let start = window_start_centroid.unwrap_or(end.centroid_m);
-    let window_s = (sim.time_s() - window_start_s).max(f64::MIN_POSITIVE);
+    // The velocity is over the time between the window's first sample and the end,
+    // which may start up to a sample interval after `window_start_s`.
+    let (start_s, start) = window_start.unwrap_or((end.time_s, end.centroid_m));
+    let window_s = (end.time_s - start_s).max(f64::MIN_POSITIVE);
     let health = sim.health();
     Ok(Run {
         setting: *setting,
@@ -266,6 +309,7 @@ pub fn measure_from(
         wall_s,
         cpu_s,
         newton_per_step: health.newton_iterations as f64 / health.steps.max(1) as f64,
+        unconverged_steps: health.unconverged_steps,
         measures: Measures {
             leg_span_amplitude_m: 0.5 * (span.1 - span.0).max(0.0),
             leg_span_fundamental_m: scene
@@ -417,19 +461,29 @@ impl Report {
     }
 }
 
-/// Measure `grid` for `scene`; `progress` hears each finished run.
+/// Measure `grid` for `scene`, its runs in the order of [`Grid::runs`]; `stepped` hears
+/// every step with its run's index in that order, `progress` each finished run.
 pub fn work_precision(
     scene: &Scene,
     grid: &Grid,
-    mut progress: impl FnMut(&Run),
+    stepped: &(dyn Fn(usize, f64) + Sync),
+    mut progress: impl FnMut(usize, Result<&Run, String>),
 ) -> Result<Report, SimError> {
     let sample = grid.sample_interval_s();
-    let reference = measure(scene, &grid.reference, grid.duration_s, sample)?;
-    progress(&reference);
+    let reference = measure(scene, &grid.reference, grid.duration_s, sample, &|dt| {
+        stepped(0, dt)
+    });
+    progress(0, reference.as_ref().map_err(|e| e.to_string()));
+    let reference = reference?;
+    let mut index = 0;
     let mut against_reference = |setting: &Setting| {
-        let run = measure(scene, setting, grid.duration_s, sample)
-            .map_err(|e| (*setting, e.to_string()))?;
-        progress(&run);
+        index += 1;
+        let i = index;
+        let run = measure(scene, setting, grid.duration_s, sample, &|dt| {
+            stepped(i, dt)
+        });
+        progress(i, run.as_ref().map_err(|e| e.to_string()));
+        let run = run.map_err(|e| (*setting, e.to_string()))?;
         let errors = Errors::of(&run.measures, &reference.measures);
         Ok((run, errors))
     };
@@ -515,6 +569,7 @@ mod tests {
                     wall_s: cpu_s,
                     cpu_s: Some(cpu_s),
                     newton_per_step: 3.0,
+                    unconverged_steps: 0,
                     measures,
                 },
                 errors,

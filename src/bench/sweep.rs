@@ -48,6 +48,40 @@ impl FromStr for Axis {
     }
 }
 
+/// Check that every axis's values reach the runs: no axis undoes a `--set` change or
+/// another axis, and `duration_s` is not both swept and set by `--duration`. The error
+/// names both flags.
+pub fn check_axes(axes: &[Axis], set: &[Override], span: Span) -> Result<(), String> {
+    for (i, axis) in axes.iter().enumerate() {
+        let change = &axis.changes[0];
+        if axis.key == "duration_s"
+            && let Some(d) = span.duration_s
+        {
+            return Err(format!(
+                "--vary {} and --duration {d}: --duration sets every run's duration; \
+                 give one of them",
+                axis.key
+            ));
+        }
+        if let Some(earlier) = set.iter().find(|earlier| change.overwrites(earlier)) {
+            return Err(format!(
+                "--vary {} undoes --set {earlier} in every run; give one of them",
+                axis.key
+            ));
+        }
+        let clash = axes[..i].iter().find(|other| {
+            change.overwrites(&other.changes[0]) || other.changes[0].overwrites(change)
+        });
+        if let Some(other) = clash {
+            return Err(format!(
+                "--vary {} and --vary {} change the same key; give one of them",
+                other.key, axis.key
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// Every combination of one value per axis, the first axis varying slowest: the changes
 /// of each run, in axis order.
 pub fn combinations(axes: &[Axis]) -> Vec<Vec<Override>> {
@@ -75,13 +109,18 @@ pub struct Span {
 
 impl Span {
     /// The duration and window start of a run of `scene`, s; an error naming the flag
-    /// when the window would be empty.
+    /// when the window would hold no step. (The window's first sample is the step
+    /// nearest its start, so a start up to half a step before the end still holds the
+    /// last step.)
     pub fn of(&self, scene: &Scene) -> Result<(f64, f64), String> {
         let duration = self.duration_s.unwrap_or(scene.duration_s);
         let from = self.window_from_s.unwrap_or(0.5 * duration);
-        if !(0.0..duration).contains(&from) {
+        let last = duration - 0.5 * scene.solver.dt_s;
+        if !(0.0 <= from && from <= last) {
             return Err(format!(
-                "--from = {from}: must be in [0, {duration}) s, within the run"
+                "--from = {from}: must be in [0, {last}] s, so that the window holds at \
+                 least one step (dt {} s) of the {duration} s run",
+                scene.solver.dt_s
             ));
         }
         Ok((duration, from))
@@ -90,12 +129,14 @@ impl Span {
 
 /// Run every scene at its own setting over `span` on a pool of `jobs` threads (0: one
 /// per core), sampling every step; results in the order of `scenes` (a run that fails
-/// gives its error, the others go on). `done` hears each finished run, with its index,
-/// as it ends. Check each scene with [`Span::of`] first.
+/// gives its error, the others go on). `stepped` hears every step of every run, `done`
+/// each finished run, both with the run's index. Check each scene with [`Span::of`]
+/// first.
 pub fn measure_each(
     scenes: &[Scene],
     span: Span,
     jobs: usize,
+    stepped: &(dyn Fn(usize, f64) + Sync),
     done: impl Fn(usize, &Result<Run, String>) + Sync,
 ) -> Result<Vec<Result<Run, String>>, rayon::ThreadPoolBuildError> {
     let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs).build()?;
@@ -106,8 +147,10 @@ pub fn measure_each(
             .map(|(i, scene)| {
                 let setting = Setting::of(scene);
                 let run = span.of(scene).and_then(|(duration_s, from_s)| {
-                    measure_from(scene, &setting, duration_s, setting.dt_s, from_s)
-                        .map_err(|e| e.to_string())
+                    measure_from(scene, &setting, duration_s, setting.dt_s, from_s, &|dt| {
+                        stepped(i, dt)
+                    })
+                    .map_err(|e| e.to_string())
                 });
                 done(i, &run);
                 run
@@ -148,6 +191,57 @@ mod tests {
         // A value may be any YAML, a list included.
         let axis: Axis = "field.axis=[[0, 0, 1], [1, 0, 0]]".parse().unwrap();
         assert_eq!(axis.changes[1].to_string(), "field.axis=[1, 0, 0]");
+    }
+
+    #[test]
+    fn axes_that_undo_a_change_or_each_other_are_refused() {
+        let axes =
+            |texts: &[&str]| -> Vec<Axis> { texts.iter().map(|a| a.parse().unwrap()).collect() };
+        let set: Vec<Override> = vec!["field.frequency_hz=0.5".parse().unwrap()];
+        let span = Span::default();
+        // Different keys, or a swept key inside a set one, reach every run.
+        assert_eq!(
+            check_axes(
+                &axes(&["field.amplitude_t=[0.01]", "robot.segments=[3]"]),
+                &set,
+                span
+            ),
+            Ok(())
+        );
+        assert_eq!(
+            check_axes(&axes(&["field.frequency_hz.x=[1]"]), &set, span),
+            Ok(())
+        );
+        assert_eq!(
+            check_axes(&axes(&["field.frequency_hz=[0.3, 0.7]"]), &set, span).unwrap_err(),
+            "--vary field.frequency_hz undoes --set field.frequency_hz=0.5 in every run; give one of them"
+        );
+        assert_eq!(
+            check_axes(&axes(&["field=[{kind: off}]"]), &set, span).unwrap_err(),
+            "--vary field undoes --set field.frequency_hz=0.5 in every run; give one of them"
+        );
+        assert_eq!(
+            check_axes(&axes(&["solver.dt_s=[0.001]", "solver=[{}]"]), &[], span).unwrap_err(),
+            "--vary solver.dt_s and --vary solver change the same key; give one of them"
+        );
+        assert_eq!(
+            check_axes(
+                &axes(&["robot.segments=[3]", "robot.segments=[6]"]),
+                &[],
+                span
+            )
+            .unwrap_err(),
+            "--vary robot.segments and --vary robot.segments change the same key; give one of them"
+        );
+        let fixed = Span {
+            duration_s: Some(2.0),
+            window_from_s: None,
+        };
+        assert_eq!(
+            check_axes(&axes(&["duration_s=[1, 3]"]), &[], fixed).unwrap_err(),
+            "--vary duration_s and --duration 2: --duration sets every run's duration; give one of them"
+        );
+        assert_eq!(check_axes(&axes(&["duration_s=[1, 3]"]), &[], span), Ok(()));
     }
 
     #[test]

@@ -1,6 +1,7 @@
 //! `gelsim bench SCENE`: the work–precision report (table on stdout, CSV, Markdown and SVG
 //! plot in the output folder).
 
+use super::progress::{Planned, while_reporting};
 use crate::bench::{self, Grid, Report, Run, plot};
 use crate::scene::{Scene, SceneSource};
 use crate::sim::Simulation;
@@ -61,8 +62,19 @@ pub fn bench(
         // Every value must pass the scene's own checks.
         Scene::from_yaml_str(&serde_norway::to_string(&bench::with_setting(
             &scene, setting,
-        ))?)?;
+        ))?)
+        .map_err(|e| {
+            format!(
+                "the run at dt {} s, {} segments, {} layers (from --dt, --segments, --layers \
+                 or --reference, or the reference's checks at twice its dt and half its \
+                 segments and layers): {e}",
+                setting.dt_s, setting.segments, setting.layers
+            )
+        })?;
     }
+    // The output folder is made before anything runs: an unwritable path fails now.
+    std::fs::create_dir_all(out_dir)
+        .map_err(|e| format!("cannot create {}: {e}", out_dir.display()))?;
     eprintln!(
         "bench \"{}\": {} runs of {} s and a reference at dt {} ms, {} segments, {} layers \
          (and {} checks of it)",
@@ -74,14 +86,30 @@ pub fn bench(
         grid.reference.layers,
         grid.reference_checks.len()
     );
-    let report = bench::work_precision(&scene, &grid, |run| {
-        eprintln!(
-            "  dt {:>7.3} ms  {:>3} segments  {:>3} layers: real-time factor {:.1}",
-            run.setting.dt_s * 1e3,
-            run.setting.segments,
-            run.setting.layers,
-            run.real_time_factor()
-        );
+    let runs = grid.runs();
+    let planned = runs
+        .iter()
+        .map(|setting| Planned {
+            duration_s: grid.duration_s,
+            cost_per_s: setting.relative_cost_per_s(),
+        })
+        .collect();
+    let report = while_reporting(planned, |progress| {
+        let stepped = |i, dt| progress.advance(i, dt);
+        bench::work_precision(&scene, &grid, &stepped, |i, run| {
+            let setting = runs[i];
+            let outcome = match run {
+                Ok(run) => format!("real-time factor {:.1}", run.real_time_factor()),
+                Err(e) => format!("failed: {e}"),
+            };
+            let line = format!(
+                "  dt {:>7.3} ms  {:>3} segments  {:>3} layers: {outcome}",
+                setting.dt_s * 1e3,
+                setting.segments,
+                setting.layers,
+            );
+            progress.finished(i, &line);
+        })
     })?;
     let changed = if source.overrides.is_empty() {
         String::new()
@@ -94,8 +122,6 @@ pub fn bench(
     };
     let markdown = changed + &table(&report) + &fastest_within(&report, within_percent);
     print!("{markdown}");
-    std::fs::create_dir_all(out_dir)
-        .map_err(|e| format!("cannot create {}: {e}", out_dir.display()))?;
     let stem = path
         .file_stem()
         .map_or("scene".into(), |s| s.to_string_lossy());
@@ -141,6 +167,24 @@ fn reference_setting(values: &[f64]) -> Result<bench::Setting, String> {
         )),
     }
 }
+
+/// The Markdown table's columns: the setting's three, then what was measured.
+const TABLE_COLUMNS: [&str; 14] = [
+    "dt (ms)",
+    "segments",
+    "layers",
+    "pieces",
+    "Newton/step",
+    "wall (s)",
+    "CPU (s)",
+    "real-time factor",
+    "leg-span amplitude err",
+    "mean velocity err",
+    "centroid err (mm)",
+    "heading err (deg)",
+    "tip err (mm)",
+    "leg-span amplitude at the field frequency err",
+];
 
 /// The report as a Markdown table with the reference's values above it.
 fn table(report: &Report) -> String {
@@ -188,10 +232,13 @@ fn table(report: &Report) -> String {
             checks.join("; ")
         );
     }
-    out.push_str(
-        "| dt (ms) | segments | layers | pieces | Newton/step | wall (s) | CPU (s) | real-time factor | leg-span amplitude err | mean velocity err | centroid err (mm) | heading err (deg) | tip err (mm) | leg-span amplitude at the field frequency err |\n",
-    );
-    out.push_str("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+    out.push('|');
+    for name in TABLE_COLUMNS {
+        let _ = write!(out, " {name} |");
+    }
+    out.push_str("\n|");
+    out.push_str(&"---|".repeat(TABLE_COLUMNS.len()));
+    out.push('\n');
     for row in &report.runs {
         match row {
             Ok((run, e)) => {
@@ -215,12 +262,15 @@ fn table(report: &Report) -> String {
                 );
             }
             Err((s, why)) => {
+                // The setting's three cells, the error, then empty cells to the end.
+                let rest = " |".repeat(TABLE_COLUMNS.len() - 4);
                 let _ = writeln!(
                     out,
-                    "| {} | {} | {} | failed: {why} ||||||||||",
+                    "| {} | {} | {} | failed: {} |{rest}",
                     s.dt_s * 1e3,
                     s.segments,
-                    s.layers
+                    s.layers,
+                    why.replace('|', "/")
                 );
             }
         }
@@ -261,7 +311,6 @@ fn csv(report: &Report) -> String {
     );
     let opt = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:e}"));
     let mut row = |role: &str, run: &Run, e: Option<&bench::Errors>| {
-        let v = run.measures.mean_velocity_m_per_s;
         let _ = writeln!(
             out,
             "{role},{},{},{},{},{},{},{},{},{:e},{:e},{},{},{},{},{},{},{},",
@@ -274,7 +323,7 @@ fn csv(report: &Report) -> String {
             opt(run.cpu_s),
             run.real_time_factor(),
             run.measures.leg_span_amplitude_m,
-            (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt(),
+            run.measures.mean_speed_m_per_s(),
             opt(e.and_then(|e| e.leg_span_amplitude)),
             opt(e.and_then(|e| e.mean_velocity)),
             opt(e.map(|e| e.final_centroid_m)),

@@ -3,6 +3,7 @@
 
 mod bench;
 mod node;
+mod output;
 mod progress;
 mod replay;
 mod resim;

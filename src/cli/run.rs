@@ -144,7 +144,7 @@ pub fn run(
     let mut trace = trace
         .map(|(p, interval)| Trace::create(p, interval, &sim.observe()))
         .transpose()?;
-    let mut progress = Progress::new(duration_s);
+    let mut progress = Progress::new();
     let started = Instant::now();
     let mut trace_error = None;
     let mut observe = |sim: &Simulation| {
@@ -169,7 +169,8 @@ pub fn run(
             diverged = Some(e);
             break;
         }
-        progress.update(sim.time_s());
+        let t_s = sim.time_s();
+        progress.update(t_s / duration_s, || format!("sim {t_s:.1}/{duration_s:.1} s"));
         record_error = observe(&sim).err();
         if stop.load(Ordering::SeqCst) {
             eprintln!("interrupted at t = {:.3} s sim", sim.time_s());

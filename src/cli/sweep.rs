@@ -1,8 +1,10 @@
 //! `gelsim sweep SCENE --vary KEY=[V1, V2, …]…`: one run per combination of the values,
 //! a table on stdout and, with `--out`, a CSV.
 
-use crate::bench::Run;
-use crate::bench::sweep::{Axis, Span, combinations, measure_each};
+use super::output::LateFile;
+use super::progress::{Planned, while_reporting};
+use crate::bench::sweep::{Axis, Span, check_axes, combinations, measure_each};
+use crate::bench::{Run, Setting};
 use crate::scene::{Override, Scene, SceneSource, listed};
 use std::error::Error;
 use std::fmt::Write as _;
@@ -23,6 +25,11 @@ pub fn sweep(
     if let Some(d) = span.duration_s {
         super::positive_seconds("--duration", d)?;
     }
+    check_axes(axes, &source.overrides, span)?;
+    // The CSV is created before anything runs: an unwritable path fails now.
+    let out = out
+        .map(|p| LateFile::open(p).map(|file| (p, file)))
+        .transpose()?;
     let runs = combinations(axes);
     let scenes = runs
         .iter()
@@ -55,35 +62,39 @@ pub fn sweep(
         base.name,
         scenes.len()
     );
-    let results = measure_each(&scenes, span, jobs, |i, result| {
-        let outcome = match result {
-            Ok(run) => format!("real-time factor {:.1}", run.real_time_factor()),
-            Err(e) => format!("failed: {e}"),
-        };
-        eprintln!(
-            "  run {} of {} ({}): {outcome}",
-            i + 1,
-            runs.len(),
-            listed(&runs[i])
-        );
+    let planned = scenes
+        .iter()
+        .map(|scene| Planned {
+            duration_s: span.of(scene).map_or(0.0, |(duration_s, _)| duration_s),
+            cost_per_s: Setting::of(scene).relative_cost_per_s(),
+        })
+        .collect();
+    let results = while_reporting(planned, |progress| {
+        let stepped = |i, dt| progress.advance(i, dt);
+        measure_each(&scenes, span, jobs, &stepped, |i, result| {
+            let outcome = match result {
+                Ok(run) => format!("real-time factor {:.1}", run.real_time_factor()),
+                Err(e) => format!("failed: {e}"),
+            };
+            let line = format!(
+                "  run {} of {} ({}): {outcome}",
+                i + 1,
+                runs.len(),
+                listed(&runs[i])
+            );
+            progress.finished(i, &line);
+        })
     })?;
     print!("{}", table(axes, &runs, &results));
-    if let Some(out) = out {
-        std::fs::write(out, csv(axes, &runs, &results))
-            .map_err(|e| format!("cannot write {}: {e}", out.display()))?;
-        println!("written to {}", out.display());
+    if let Some((path, file)) = out {
+        file.write(csv(axes, &runs, &results).as_bytes())?;
+        println!("written to {}", path.display());
     }
     let failed = results.iter().filter(|r| r.is_err()).count();
     if failed > 0 {
         return Err(format!("{failed} of {} runs failed (see their rows)", results.len()).into());
     }
     Ok(())
-}
-
-/// |v| of the mean centroid velocity, m/s.
-fn mean_speed_m_per_s(run: &Run) -> f64 {
-    let v = run.measures.mean_velocity_m_per_s;
-    (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
 }
 
 /// The table's columns after the swept keys.
@@ -97,7 +108,7 @@ const TABLE_COLUMNS: [&str; 6] = [
 ];
 
 /// The CSV's measured columns after the swept keys (then `error`).
-const CSV_COLUMNS: [&str; 12] = [
+const CSV_COLUMNS: [&str; 16] = [
     "mean_speed_m_per_s",
     "mean_vx_m_per_s",
     "mean_vy_m_per_s",
@@ -110,6 +121,10 @@ const CSV_COLUMNS: [&str; 12] = [
     "final_heading_rad",
     "real_time_factor",
     "newton_per_step",
+    "unconverged_steps",
+    "sim_time_s",
+    "wall_s",
+    "cpu_s",
 ];
 
 fn table(axes: &[Axis], runs: &[Vec<Override>], results: &[Result<Run, String>]) -> String {
@@ -127,7 +142,7 @@ fn table(axes: &[Axis], runs: &[Vec<Override>], results: &[Result<Run, String>])
         }
         match result {
             Ok(run) => {
-                let speed = 1e3 * mean_speed_m_per_s(run);
+                let speed = 1e3 * run.measures.mean_speed_m_per_s();
                 let v = run.measures.mean_velocity_m_per_s.map(|c| 1e3 * c);
                 let _ = writeln!(
                     out,
@@ -171,7 +186,7 @@ fn csv(axes: &[Axis], runs: &[Vec<Override>], results: &[Result<Run, String>]) -
                 let v = m.mean_velocity_m_per_s;
                 let c = m.final_centroid_m;
                 let measured: [f64; CSV_COLUMNS.len()] = [
-                    mean_speed_m_per_s(run),
+                    m.mean_speed_m_per_s(),
                     v[0],
                     v[1],
                     v[2],
@@ -183,6 +198,10 @@ fn csv(axes: &[Axis], runs: &[Vec<Override>], results: &[Result<Run, String>]) -
                     m.final_heading_rad,
                     run.real_time_factor(),
                     run.newton_per_step,
+                    run.unconverged_steps as f64,
+                    run.sim_time_s,
+                    run.wall_s,
+                    run.cpu_s.unwrap_or(f64::NAN),
                 ];
                 row.extend(measured.map(|x| x.to_string()));
                 row.push(String::new());

@@ -77,11 +77,6 @@ impl Parallel {
                 .build()?,
         })
     }
-
-    /// Worker threads.
-    pub fn threads(&self) -> usize {
-        self.pool.current_num_threads()
-    }
 }
 
 impl Rollouts for Parallel {

@@ -134,6 +134,12 @@ impl Override {
         })
     }
 
+    /// Whether applying this change after `earlier` undoes it: the same key, or a key
+    /// that holds `earlier`'s (`field` after `field.frequency_hz`).
+    pub fn overwrites(&self, earlier: &Override) -> bool {
+        earlier.path.starts_with(&self.path)
+    }
+
     /// VALUE as written.
     pub fn value_text(&self) -> &str {
         &self.value_text

@@ -1,0 +1,76 @@
+//! Output files that are opened before a run and written after it: an unwritable path
+//! fails before anything runs, and a run that fails leaves the path as it was.
+
+use std::fs::{File, OpenOptions};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// An output file, open for writing once the run is done.
+pub struct LateFile {
+    path: PathBuf,
+    file: File,
+    /// Whether opening it made the file (then it goes again unless written).
+    created: bool,
+    written: bool,
+}
+
+impl LateFile {
+    /// Open `path` for writing without touching what it holds; an error names the path.
+    pub fn open(path: &Path) -> Result<Self, String> {
+        let existed = path.exists();
+        let file = OpenOptions::new()
+            .write(true)
+            .create(true)
+            .truncate(false)
+            .open(path)
+            .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        Ok(LateFile {
+            path: path.to_path_buf(),
+            file,
+            created: !existed,
+            written: false,
+        })
+    }
+
+    /// Replace the file's contents with `bytes`.
+    pub fn write(mut self, bytes: &[u8]) -> Result<(), String> {
+        let failed = |e: std::io::Error| format!("cannot write {}: {e}", self.path.display());
+        self.file.set_len(0).map_err(failed)?;
+        self.file.write_all(bytes).map_err(failed)?;
+        self.written = true;
+        Ok(())
+    }
+}
+
+impl Drop for LateFile {
+    /// A file opened for a run that never wrote it goes again, so a failed run leaves
+    /// no empty output behind.
+    fn drop(&mut self) {
+        if self.created && !self.written {
+            let _ = std::fs::remove_file(&self.path);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_late_file_keeps_old_contents_until_written_and_leaves_nothing_when_abandoned() {
+        let dir = std::env::temp_dir().join(format!("gelsim-late-file-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let old = dir.join("old.json");
+        std::fs::write(&old, "previous run").unwrap();
+        drop(LateFile::open(&old).unwrap());
+        assert_eq!(std::fs::read_to_string(&old).unwrap(), "previous run");
+        LateFile::open(&old).unwrap().write(b"new").unwrap();
+        assert_eq!(std::fs::read_to_string(&old).unwrap(), "new");
+        let fresh = dir.join("fresh.json");
+        drop(LateFile::open(&fresh).unwrap());
+        assert!(!fresh.exists());
+        let err = LateFile::open(&dir.join("missing/x.json")).err().unwrap();
+        assert!(err.starts_with("cannot write "), "{err}");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
