@@ -107,6 +107,10 @@ fn a_diverged_recorded_run_fails_naming_step_and_quantity_and_keeps_a_clean_file
     let rec = Recording::read(&file).unwrap();
     assert_eq!(rec.truncated, None);
     assert!(rec.attachment("scene.yaml").is_some());
+    // It says how the run ended: a reader tells it from a run cut short on purpose.
+    let end = rec.metadata_named("gelsim_end").next().expect("gelsim_end");
+    assert_eq!(end["outcome"], "diverged");
+    assert!(end["error"].starts_with("diverged at step 1"), "{end:?}");
     assert_eq!(rec.channels.len(), 12, "every topic declared");
     // It holds what was observed before the blow-up (t = 0, the only finite state), on
     // every state topic, and nothing after.

@@ -108,12 +108,15 @@ fn unix_s() -> f64 {
         .as_secs_f64()
 }
 
+/// Over IPC as in process, through resets and restores; the recording keeps its log
+/// time moving forward across them and marks each jump of the clock.
 #[test]
 fn a_lockstep_node_over_ipc_gives_the_in_process_observations_bit_for_bit() {
     let dir = scratch("nodeipc", "bits");
     let prefix = prefix("bits");
+    let recording = dir.join("bits.mcap");
     let mut args = lockstep_args(&prefix);
-    args.push("--no-record".into());
+    args.extend(["--record".into(), recording.display().to_string()]);
     let args: Vec<&str> = args.iter().map(String::as_str).collect();
     let node = Node::start(&dir, &[SCENE], domain(0), &args);
     let mut client = connect(&prefix);
@@ -130,7 +133,32 @@ fn a_lockstep_node_over_ipc_gives_the_in_process_observations_bit_for_bit() {
         (at_snapshot, restored, first, second),
         snapshot_script(&mut local)
     );
-    drop(node);
+    let (status, log) = node.stop();
+    assert!(status.is_some_and(|s| s.success()), "node log:\n{log}");
+    let rec = Recording::read(&recording).unwrap();
+    let jumps: Vec<_> = rec.metadata_named("gelsim_clock_jump").collect();
+    // The script resets once, the snapshot script resets and restores
+    // (tests/common/lockstep.rs).
+    assert_eq!(jumps.len(), 3, "{jumps:?}");
+    assert!(
+        jumps
+            .iter()
+            .any(|j| j["to_s"].parse::<f64>().unwrap() < j["from_s"].parse::<f64>().unwrap()),
+        "no jump back: {jumps:?}"
+    );
+    let log_times: Vec<u64> = rec.messages.iter().map(|m| m.log_time_ns).collect();
+    assert!(
+        log_times.windows(2).all(|w| w[0] <= w[1]),
+        "log time goes back in file order"
+    );
+    // The stamps themselves are sim time: /clock goes back at a reset.
+    let clock: Vec<f64> = on(&rec, "/clock")
+        .map(|m| {
+            let c: gelsim::ros::messages::Clock = gelsim::ros::cdr::from_cdr(&m.data).unwrap();
+            c.clock.to_seconds()
+        })
+        .collect();
+    assert!(clock.windows(2).any(|w| w[1] < w[0]), "{clock:?}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

@@ -520,6 +520,20 @@ fn an_unwritable_recording_path_fails_before_the_run() {
         .output()
         .unwrap();
     assert!(String::from_utf8_lossy(&bad_rate.stderr).contains("--record-hz = 0"));
+    // The walker steps at 4 ms: more than 250 samples a second would be every step.
+    let too_fast = gelsim()
+        .args(["run", WALKER, "--record-hz", "251", "--record"])
+        .arg(dir.join("x.mcap"))
+        .output()
+        .unwrap();
+    assert!(
+        String::from_utf8_lossy(&too_fast.stderr).contains(
+            "--record-hz = 251: must be in (0, 250] Hz, at most one sample per step (dt 0.004 s)"
+        ),
+        "{}",
+        String::from_utf8_lossy(&too_fast.stderr)
+    );
+    assert!(!dir.join("x.mcap").exists());
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

@@ -11,7 +11,7 @@ use process::{gelsim, text};
 
 use gelsim::record::read::Recording;
 use gelsim::record::resim::resim;
-use gelsim::record::{Rates, Recorder, RobotRecording};
+use gelsim::record::{Ending, Rates, Recorder, RobotRecording};
 use gelsim::ros::cdr::from_cdr;
 use gelsim::ros::convert;
 use gelsim::ros::messages::{
@@ -71,7 +71,12 @@ fn a_fresh_run_recording_is_reproduced_bit_for_bit() {
     assert_eq!(matched["/tf"], 51);
     assert_eq!(matched["/clock"], 51);
     assert_eq!(report["robots"][0]["drive"], "scripted");
-    assert!(report["notes"].as_array().unwrap().is_empty(), "{report}");
+    // The file says the run ran its duration.
+    assert_eq!(
+        report["notes"],
+        serde_json::json!(["the recorded run ended: completed at t = 1.000 s sim"]),
+        "{report}"
+    );
     assert!(report["mismatch"].is_null());
 }
 
@@ -169,7 +174,7 @@ fn record_commanded(file: &Path, scene: &Scene, steps: usize, commands: &[(usize
         }
         sim.step().unwrap();
     }
-    rec.finish().unwrap();
+    rec.finish(Ending::Completed, sim.time_s()).unwrap();
 }
 
 fn walker_scene() -> Scene {
@@ -346,7 +351,7 @@ fn a_file_that_is_not_a_gelsim_recording_is_a_clear_error() {
     let file = dir.join("foreign.mcap");
     let mut rec = Recorder::create(&file).unwrap();
     rec.write("/chatter", 0.0, &PoseStamped::default()).unwrap();
-    rec.finish().unwrap();
+    rec.finish(Ending::Completed, 0.0).unwrap();
     let out = gelsim().arg("resim").arg(&file).output().unwrap();
     assert_eq!(out.status.code(), Some(2));
     assert!(

@@ -1,6 +1,7 @@
 //! `gelsim replay FILE.mcap [--rrd OUT.rrd | --connect ADDR | --spawn]`: a recording shown
 //! in Rerun (see [`crate::view`] for what is logged where).
 
+use super::progress::Progress;
 use crate::record::read::Recording;
 use crate::view::{self, Sink};
 use std::error::Error;
@@ -17,7 +18,15 @@ pub fn replay(file: &Path, sink: &Sink) -> Result<(), Box<dyn Error>> {
         )
         .into());
     }
-    let summary = view::log_recording(&rec, sink.open()?)?;
+    let total = rec.messages.len();
+    let mut progress = Progress::new();
+    let summary = view::log_recording(&rec, sink.open()?, &mut |done| {
+        progress.update(done as f64 / total as f64, || {
+            format!("{done}/{total} messages")
+        })
+    });
+    progress.finish();
+    let summary = summary?;
     for note in &summary.notes {
         eprintln!("note: {note}");
     }

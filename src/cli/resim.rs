@@ -1,8 +1,9 @@
 //! `gelsim resim FILE.mcap`: re-simulate a recording and report whether every recorded
 //! observation is reproduced bit for bit (exit 0), or the first mismatch (exit 1).
 
+use super::progress::Progress;
 use crate::record::read::Recording;
-use crate::record::resim::{ResimReport, resim as resimulate};
+use crate::record::resim::{ResimReport, resim_reporting};
 use crate::scene::Scene;
 use std::error::Error;
 use std::io::Write;
@@ -13,8 +14,14 @@ use std::path::Path;
 pub fn resim(file: &Path, scene: Option<&Path>, out: Option<&Path>) -> Result<(), Box<dyn Error>> {
     let rec = Recording::read(file)?;
     let scene = scene.map(Scene::load).transpose()?;
-    let report =
-        resimulate(&rec, scene.as_ref()).map_err(|e| format!("{}: {e}", file.display()))?;
+    let mut progress = Progress::new();
+    let report = resim_reporting(&rec, scene.as_ref(), &mut |t_s, end_s| {
+        progress.update(t_s / end_s.max(f64::MIN_POSITIVE), || {
+            format!("re-simulated {t_s:.1}/{end_s:.1} s")
+        })
+    });
+    progress.finish();
+    let report = report.map_err(|e| format!("{}: {e}", file.display()))?;
     print_report(file, &report);
     if let Some(out) = out {
         let json = serde_json::to_string_pretty(&report)?;

@@ -1,8 +1,9 @@
 //! `gelsim run` and `gelsim check`.
 
+use super::output::LateFile;
 use super::progress::Progress;
 use super::trace::Trace;
-use crate::record::{self, Rates, RecordSummary, RobotRecording};
+use crate::record::{self, Ending, Rates, RecordError, RecordSummary, RobotRecording};
 use crate::scene::{Scene, SceneSource};
 use crate::sim::observation::Observation;
 use crate::sim::submodels::SubModels;
@@ -72,6 +73,12 @@ pub fn check(source: &SceneSource) -> Result<(), Box<dyn Error>> {
     Ok(())
 }
 
+/// A write that stops a run.
+enum WriteFailure {
+    Trace(std::io::Error),
+    Record(RecordError),
+}
+
 /// The namespace of a recorded `gelsim run`: `/<scene file stem>`, as `gelsim node` names
 /// a robot by default.
 fn run_namespace(path: &Path) -> String {
@@ -97,12 +104,24 @@ pub fn run(
     let (scene, mut sim) = load(source)?;
     let path = source.path.as_path();
     let duration_s = super::positive_seconds("--duration", duration.unwrap_or(scene.duration_s))?;
-    if !(record_hz.is_finite() && record_hz > 0.0 && record_hz <= 10_000.0) {
-        return Err(format!("--record-hz = {record_hz}: must be in (0, 10000] Hz").into());
+    // A sample at most every step: a faster rate would record every step and say
+    // otherwise in the file's metadata.
+    let max_hz = (1.0 / sim.dt_s()).min(10_000.0);
+    if !(record_hz.is_finite() && record_hz > 0.0 && record_hz <= max_hz) {
+        return Err(format!(
+            "--record-hz = {record_hz}: must be in (0, {max_hz}] Hz, at most one sample per \
+             step (dt {} s) and 10000 Hz",
+            sim.dt_s()
+        )
+        .into());
     }
     let ns = run_namespace(path);
     let rates = Rates::from_state_hz(record_hz);
-    // The recording file is created before anything runs: an unwritable path fails now.
+    // Every output file is created before anything runs: an unwritable path fails now.
+    let mut trace = trace
+        .map(|(p, interval)| Trace::create(p, interval, &sim.observe()))
+        .transpose()?;
+    let summary_file = out.map(LateFile::open).transpose()?;
     let (recorder, robot) = match record {
         Some(file) => {
             let (rec, robot) = record::start_run(file, &scene, source, &sim, &ns, &rates)?;
@@ -141,37 +160,34 @@ pub fn run(
         sim.scheme_description()
     );
     eprint!("{}", sim.submodels());
-    let mut trace = trace
-        .map(|(p, interval)| Trace::create(p, interval, &sim.observe()))
-        .transpose()?;
     let mut progress = Progress::new();
     let started = Instant::now();
-    let mut trace_error = None;
-    let mut observe = |sim: &Simulation| {
+    let mut observe = |sim: &Simulation| -> Result<(), WriteFailure> {
         if let Some(t) = &mut trace
             && t.due(sim.time_s())
-            && let Err(e) = t.write(&sim.observe())
         {
-            trace_error.get_or_insert(e);
+            t.write(&sim.observe()).map_err(WriteFailure::Trace)?;
         }
         match &mut recording {
-            Some(robot) => robot.observe(&mut sinks, sim, started.elapsed().as_secs_f64()),
+            Some(robot) => robot
+                .observe(&mut sinks, sim, started.elapsed().as_secs_f64())
+                .map_err(WriteFailure::Record),
             None => Ok(()),
         }
     };
-    // A failed recording write stops the run at once: the file is left as it was (what
-    // was flushed reads), never finished past the torn record.
-    let mut record_error = observe(&sim).err();
+    let mut failure = observe(&sim).err();
     let mut diverged = None;
     let mut interrupted = false;
-    while record_error.is_none() && sim.time_s() + 0.5 * sim.dt_s() < duration_s {
+    while failure.is_none() && sim.time_s() + 0.5 * sim.dt_s() < duration_s {
         if let Err(e) = sim.step() {
             diverged = Some(e);
             break;
         }
         let t_s = sim.time_s();
-        progress.update(t_s / duration_s, || format!("sim {t_s:.1}/{duration_s:.1} s"));
-        record_error = observe(&sim).err();
+        progress.update(t_s / duration_s, || {
+            format!("sim {t_s:.1}/{duration_s:.1} s")
+        });
+        failure = observe(&sim).err();
         if stop.load(Ordering::SeqCst) {
             eprintln!("interrupted at t = {:.3} s sim", sim.time_s());
             interrupted = true;
@@ -179,20 +195,38 @@ pub fn run(
         }
     }
     progress.finish();
-    if let Some(e) = record_error {
-        return Err(format!("{e}; run stopped at t = {:.3} s sim", sim.time_s()).into());
+    // A failed recording write stops the run at once: the file is left as it was (what
+    // was flushed reads), never finished past the torn record. A failed trace write
+    // stops it too, with the recording finished.
+    let trace_error = match failure {
+        Some(WriteFailure::Record(e)) => {
+            return Err(format!("{e}; run stopped at t = {:.3} s sim", sim.time_s()).into());
+        }
+        Some(WriteFailure::Trace(e)) => Some(e),
+        None => None,
+    };
+    // A diverged run, or one whose trace failed, is still recorded up to where it
+    // stopped, and the file says so.
+    let diverged_text = diverged.as_ref().map(ToString::to_string);
+    let trace_text = trace_error.as_ref().map(|e| format!("trace: {e}"));
+    let ending = match (&diverged_text, &trace_text) {
+        (Some(e), _) => Ending::Diverged(e),
+        (None, Some(e)) => Ending::Failed(e),
+        (None, None) if interrupted => Ending::Interrupted,
+        (None, None) => Ending::Completed,
+    };
+    let (recorder, viewer) = sinks;
+    let recording = recorder
+        .map(|rec| rec.finish(ending, sim.time_s()))
+        .transpose()?;
+    if let Some(viewer) = viewer {
+        viewer.finish()?;
     }
-    if let Some(e) = trace_error {
-        return Err(format!("trace: {e}").into());
+    if let Some(e) = trace_text {
+        return Err(format!("{e}; run stopped at t = {:.3} s sim", sim.time_s()).into());
     }
     if let Some(t) = trace {
         t.finish()?;
-    }
-    // A diverged run is still recorded up to the divergence.
-    let (recorder, viewer) = sinks;
-    let recording = recorder.map(|rec| rec.finish()).transpose()?;
-    if let Some(viewer) = viewer {
-        viewer.finish()?;
     }
     if let Some(e) = diverged {
         return Err(e.into());
@@ -212,10 +246,9 @@ pub fn run(
         recording,
     };
     print_summary(&summary);
-    if let Some(out) = out {
+    if let (Some(out), Some(file)) = (out, summary_file) {
         let json = serde_json::to_string_pretty(&summary)?;
-        std::fs::write(out, json + "\n")
-            .map_err(|e| format!("cannot write {}: {e}", out.display()))?;
+        file.write((json + "\n").as_bytes())?;
         println!("summary written to {}", out.display());
     }
     Ok(())

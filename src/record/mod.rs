@@ -27,6 +27,7 @@
 //! solver settings, rates. Attachment `scene.yaml`: the scene file as given, or as
 //! changed by `--set` ([`SceneSource::text`]).
 
+pub mod ending;
 pub mod read;
 pub mod resim;
 pub mod sink;
@@ -42,6 +43,7 @@ use crate::ros::node::WORLD_FRAME;
 use crate::scene::{Scene, SceneSource};
 use crate::sim::Simulation;
 use crate::sim::schedule::Every;
+pub use ending::Ending;
 pub use sink::MessageSink;
 use std::collections::BTreeMap;
 use std::path::Path;

@@ -17,6 +17,7 @@
 //!   `command_outcomes`, `/tf`, `/clock`. Not compared: `/diagnostics` (wall-clock
 //!   values). Inputs (`<ns>/light`, `field`, `magnetic_field`) are re-applied.
 
+use super::ending::{ENDING_RECORD, describe};
 use super::read::{RecordedMessage, Recording, robot_scene_name};
 use super::writer::time_ns;
 use super::{outcome_message, topic};
@@ -264,6 +265,16 @@ fn compare<M: RosMessage + Serialize + DeserializeOwned>(
 /// Re-simulate `rec`. `scene_override` replaces the attached scene (one-robot recordings
 /// only): the way to check a changed model against a recording.
 pub fn resim(rec: &Recording, scene_override: Option<&Scene>) -> Result<ResimReport, ResimError> {
+    resim_reporting(rec, scene_override, &mut |_, _| {})
+}
+
+/// [`resim`], telling `progress` the sim time reached and the recording's last, s, after
+/// every step of the node's clock.
+pub fn resim_reporting(
+    rec: &Recording,
+    scene_override: Option<&Scene>,
+    progress: &mut dyn FnMut(f64, f64),
+) -> Result<ResimReport, ResimError> {
     let metas: Vec<&BTreeMap<String, String>> = rec.metadata_named("gelsim").collect();
     if metas.is_empty() {
         return Err(ResimError(format!(
@@ -280,7 +291,13 @@ pub fn resim(rec: &Recording, scene_override: Option<&Scene>) -> Result<ResimRep
             metas.len()
         )));
     }
-    let mut notes = Vec::new();
+    let mut notes = vec![match rec.metadata_named(ENDING_RECORD).next() {
+        Some(end) => format!("the recorded run ended: {}", describe(end)),
+        None => format!(
+            "no `{ENDING_RECORD}` record: the recording was never finished, or was made \
+             before gelsim wrote one"
+        ),
+    }];
     if let Some(why) = &rec.truncated {
         notes.push(format!(
             "the file is truncated ({why}): re-simulating what was recorded"
@@ -572,6 +589,7 @@ pub fn resim(rec: &Recording, scene_override: Option<&Scene>) -> Result<ResimRep
                     r.info.steps += 1;
                 }
             }
+            progress(t, 1e-9 * last_ns as f64);
         }
     })();
     Ok(report(result.err(), &robots, matched))

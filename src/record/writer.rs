@@ -16,6 +16,7 @@
 //!   later write, seek and flush, so nothing (not even the summary a drop would write)
 //!   lands after the torn record and what was flushed before stays readable.
 
+use super::ending::{ENDING_RECORD, Ending};
 use crate::ros::cdr;
 use crate::ros::messages::{RosMessage, Time};
 use crate::ros::schema;
@@ -230,7 +231,13 @@ pub struct Recorder {
     last_flush: Instant,
     flushes: u64,
     time_range_ns: Option<(u64, u64)>,
+    /// Added to sim time to give log times, s: the sum of the clock's jumps back
+    /// ([`Recorder::clock_jumped`]), so that log time never goes back.
+    log_offset_s: f64,
 }
+
+/// Name of the metadata record of each jump of the sim clock.
+pub const CLOCK_JUMP_RECORD: &str = "gelsim_clock_jump";
 
 /// Sim time in seconds → ns, rounded as the message stamps are (negative → 0).
 pub fn time_ns(t_s: f64) -> u64 {
@@ -285,6 +292,7 @@ impl Recorder {
             last_flush: Instant::now(),
             flushes: 0,
             time_range_ns: None,
+            log_offset_s: 0.0,
         })
     }
 
@@ -400,7 +408,7 @@ impl Recorder {
                 requested: M::type_name(),
             });
         }
-        let ns = time_ns(time_s);
+        let ns = time_ns(time_s + self.log_offset_s);
         let header = MessageHeader {
             channel_id: t.channel,
             sequence: t.count as u32,
@@ -416,6 +424,25 @@ impl Recorder {
             .write_to_known_channel(&header, &self.buf)
             .map_err(|e| self.write_error(e))?;
         self.flush_if_due()
+    }
+
+    /// The sim clock jumped from `from_s` to `to_s` (a lockstep reset or restore): the
+    /// jump is written as a `gelsim_clock_jump` metadata record (`from_s`, `to_s`, and
+    /// `log_time_s` where it happened), and after a jump back log times run on from
+    /// where they were, so that readers that sort by log time keep the runs apart. The
+    /// messages' own stamps stay sim time.
+    pub fn clock_jumped(&mut self, from_s: f64, to_s: f64) -> Result<(), RecordError> {
+        let entries = BTreeMap::from([
+            ("from_s".to_string(), from_s.to_string()),
+            ("to_s".to_string(), to_s.to_string()),
+            (
+                "log_time_s".to_string(),
+                (from_s + self.log_offset_s).to_string(),
+            ),
+        ]);
+        self.metadata(CLOCK_JUMP_RECORD, entries)?;
+        self.log_offset_s += (from_s - to_s).max(0.0);
+        Ok(())
     }
 
     /// Attach a file (e.g. the scene as `scene.yaml`) at sim time `time_s`.
@@ -511,8 +538,10 @@ impl Recorder {
         ])
     }
 
-    /// Write the rosbag2 metadata and the summary, and close the file (synced to disk).
-    pub fn finish(mut self) -> Result<RecordSummary, RecordError> {
+    /// Write how the run ended (at `at_s` of sim time), the rosbag2 metadata and the
+    /// summary, and close the file (synced to disk).
+    pub fn finish(mut self, ending: Ending, at_s: f64) -> Result<RecordSummary, RecordError> {
+        self.metadata(ENDING_RECORD, ending.entries(at_s))?;
         let rosbag2 = self.rosbag2_metadata();
         self.metadata("rosbag2", rosbag2)?;
         self.writer.finish().map_err(|e| self.write_error(e))?;
@@ -624,7 +653,7 @@ mod tests {
         let start = chrono::DateTime::from_timestamp(1_800_000_000, 0).unwrap();
         let first = Recorder::create_in(&dir, "w1", start).unwrap();
         let first_path = first.path().to_path_buf();
-        first.finish().unwrap();
+        first.finish(Ending::Completed, 0.0).unwrap();
         let size = std::fs::metadata(&first_path).unwrap().len();
         let second = Recorder::create_in(&dir, "w1", start).unwrap();
         let third = Recorder::create_in(&dir, "w1", start).unwrap();

@@ -292,8 +292,13 @@ pub fn recorded_robots(rec: &Recording) -> (Vec<RobotSpec>, Vec<String>) {
     (robots, notes)
 }
 
-/// Log every message of `rec` (in file order) to `stream`.
-pub fn log_recording(rec: &Recording, stream: RecordingStream) -> Result<ViewSummary, ViewError> {
+/// Log every message of `rec` (in file order) to `stream`; `progress` hears how many are
+/// done after each.
+pub fn log_recording(
+    rec: &Recording,
+    stream: RecordingStream,
+    progress: &mut dyn FnMut(usize),
+) -> Result<ViewSummary, ViewError> {
     let (robots, notes) = recorded_robots(rec);
     let mut viewer = Viewer::new(stream, robots)?;
     viewer.summary.notes = notes;
@@ -302,8 +307,9 @@ pub fn log_recording(rec: &Recording, stream: RecordingStream) -> Result<ViewSum
             "the file is truncated ({why}): showing what was recorded"
         ));
     }
-    for m in &rec.messages {
+    for (i, m) in rec.messages.iter().enumerate() {
         viewer.message(&m.topic, m.log_time_ns as f64 * 1e-9, &m.data)?;
+        progress(i + 1);
     }
     viewer.finish()
 }

@@ -64,12 +64,13 @@ def read_mcap_ros2(path: Path) -> dict:
         last: dict = {}
         outcomes: list = []
         previous_time = -1
-        for schema, channel, message, decoded in reader.iter_decoded_messages(log_time_order=True):
+        # In the order the file holds them, so the check below tests the writer's order.
+        for schema, channel, message, decoded in reader.iter_decoded_messages(log_time_order=False):
             counts[channel.topic] += 1
             if message.log_time != message.publish_time:
                 fail(f"{channel.topic}: log time {message.log_time} != publish time")
             if message.log_time < previous_time:
-                fail("messages not in log-time order")
+                fail("messages not written in log-time order")
             previous_time = message.log_time
             if not message.data.startswith(b"\x00\x01\x00\x00"):
                 fail(f"{channel.topic}: payload header {message.data[:4].hex()}")

@@ -22,8 +22,11 @@ pub(super) struct Stepped<'a> {
 }
 
 impl Stepped<'_> {
-    /// After a jump of the clock (reset, restore): publish the new state at once.
-    pub(super) fn jumped(&mut self) {
+    /// After a jump of the clock from `from_s` (reset, restore): record the jump and
+    /// publish the new state at once.
+    pub(super) fn jumped(&mut self, from_s: f64) {
+        let to_s = self.robot.sim.simulation().time_s();
+        self.rec.with(to_s, |rec| rec.clock_jumped(from_s, to_s));
         self.outputs.restart();
         let (sim, io) = self.robot.view();
         if self.fatal.is_none()
@@ -53,8 +56,9 @@ impl Served for Stepped<'_> {
     }
 
     fn reset(&mut self) -> Result<Observation, ServeError> {
+        let from_s = self.robot.sim.simulation().time_s();
         let obs = Lockstep::reset(&mut self.robot.sim)?;
-        self.jumped();
+        self.jumped(from_s);
         Ok(obs)
     }
 
@@ -63,8 +67,9 @@ impl Served for Stepped<'_> {
     }
 
     fn restore(&mut self, snapshot: &Snapshot) -> Result<Observation, ServeError> {
+        let from_s = self.robot.sim.simulation().time_s();
         let obs = Lockstep::restore(&mut self.robot.sim, snapshot)?;
-        self.jumped();
+        self.jumped(from_s);
         Ok(obs)
     }
 

@@ -19,7 +19,7 @@ mod recording;
 mod robot;
 
 use crate::ipc::{Endpoint, ServiceNames};
-use crate::record::{self, Recorder, RobotRecording};
+use crate::record::{self, Ending, Recorder, RobotRecording};
 use crate::scene::Scene;
 use crate::sim::Simulation;
 use crate::sim::lockstep::LocalSim;
@@ -276,9 +276,14 @@ pub fn run(config: &NodeConfig) -> Result<(), Box<dyn Error>> {
     let t = match outcome {
         Ok(t) => t,
         Err(e) => {
-            // The recording is finished, holding everything up to the last sound state.
+            // The recording is finished, holding everything up to the last sound state,
+            // and says why the node stopped.
             if let Recording::On(rec) = std::mem::replace(&mut rec, Recording::Off) {
-                rec.finish()?;
+                let at_s = robots
+                    .iter()
+                    .map(|r| r.sim.simulation().time_s())
+                    .fold(0.0, f64::max);
+                rec.finish(Ending::Failed(&e.to_string()), at_s)?;
             }
             return Err(e);
         }
@@ -297,7 +302,12 @@ pub fn run(config: &NodeConfig) -> Result<(), Box<dyn Error>> {
     match rec {
         Recording::Off => Ok(()),
         Recording::On(rec) => {
-            let summary = rec.finish()?;
+            let ending = if stop.load(Ordering::SeqCst) {
+                Ending::Interrupted
+            } else {
+                Ending::Completed
+            };
+            let summary = rec.finish(ending, t)?;
             eprintln!(
                 "recorded {} messages to {} ({:.1} kB)",
                 summary.messages.values().sum::<u64>(),
@@ -422,5 +432,8 @@ fn run_lockstep(
         if let Some(e) = fatal {
             return Err(e);
         }
+        // An idle node still flushes what its last calls recorded, as a paced one does
+        // within a second.
+        rec.with(t, Recorder::flush_if_due);
     }
 }
