@@ -307,7 +307,8 @@ fn peer_drives_two_walkers_and_bad_commands_are_counted() {
 }
 
 /// A subscriber that joins late gets the current state: body_state published every 5 s
-/// of sim time reaches a peer that joins between two publications.
+/// of sim time reaches a peer that joins between two publications. The node is on the
+/// peer's domain through ROS_DOMAIN_ID alone (no --domain-id).
 #[test]
 fn a_late_subscriber_gets_the_current_state() {
     let python = python_env::python_with(&[CYCLONEDDS]);
@@ -318,14 +319,9 @@ fn a_late_subscriber_gets_the_current_state() {
     let node = Command::new(env!("CARGO_BIN_EXE_gelsim"))
         .arg("node")
         .arg(&scene)
-        .args([
-            "--namespace",
-            "late",
-            "--rate",
-            "1",
-            "--domain-id",
-            &d.to_string(),
-        ])
+        .args(["--namespace", "late", "--rate", "1"])
+        // The domain as ROS 2 nodes take it, from the environment.
+        .env("ROS_DOMAIN_ID", d.to_string())
         .args(["--duration", "4.5", "--body-hz", "0.2", "--no-record"])
         .stderr(Stdio::null())
         .spawn()

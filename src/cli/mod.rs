@@ -129,9 +129,10 @@ enum Command {
         /// Snapshots kept per robot over iceoryx2 (the oldest is dropped beyond this).
         #[arg(long, default_value_t = 1024, requires = "ipc")]
         max_snapshots: usize,
-        /// DDS domain id (ROS_DOMAIN_ID).
-        #[arg(long, default_value_t = 0)]
-        domain_id: u16,
+        /// DDS domain id, 0 to 232 (default: ROS_DOMAIN_ID when set and not empty, as
+        /// ROS 2 nodes do, otherwise 0).
+        #[arg(long, value_name = "N", value_parser = crate::ros::names::domain_id)]
+        domain_id: Option<u16>,
         /// Stop after this much sim time, s (default: run until Ctrl-C).
         #[arg(long)]
         duration: Option<f64>,

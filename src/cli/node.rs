@@ -1,7 +1,9 @@
 //! `gelsim node`: parse the options, load the scenes, run the ROS 2 node.
 
+use crate::ros::names;
 use crate::ros::node::{IpcConfig, NodeConfig, Pacing, PublishRates, RecordTo, run};
 use crate::scene::{Scene, SceneSource};
+use std::env::VarError;
 use std::error::Error;
 
 fn pacing(rate: &str) -> Result<Pacing, String> {
@@ -27,6 +29,27 @@ fn rate_hz(name: &str, hz: f64) -> Result<f64, String> {
     }
 }
 
+/// The DDS domain: `--domain-id` when given, otherwise `ROS_DOMAIN_ID` (`env`, as read
+/// from the environment) when set and not empty (ROS 2 treats an empty one as unset),
+/// otherwise 0. A bad `ROS_DOMAIN_ID` is an error naming it (clap has checked the flag).
+fn domain_id(flag: Option<u16>, env: Result<String, VarError>) -> Result<u16, String> {
+    if let Some(id) = flag {
+        return Ok(id);
+    }
+    let text = match env {
+        Err(VarError::NotPresent) => return Ok(0),
+        // Not UTF-8, so not a number either: reported as the parse error below.
+        Err(VarError::NotUnicode(raw)) => raw.to_string_lossy().into_owned(),
+        Ok(text) => text,
+    };
+    if text.is_empty() {
+        return Ok(0);
+    }
+    names::domain_id(&text).map_err(|e| {
+        format!("ROS_DOMAIN_ID = {text}: {e}; change or unset it, or pass --domain-id")
+    })
+}
+
 /// Load every scene (all are checked before anything runs) and run the node.
 #[allow(clippy::too_many_arguments)]
 pub fn node(
@@ -34,12 +57,13 @@ pub fn node(
     namespaces: &[String],
     rate: &str,
     ipc: Option<IpcConfig>,
-    domain_id: u16,
+    domain_id: Option<u16>,
     duration: Option<f64>,
     state_hz: f64,
     body_hz: f64,
     record: RecordTo,
 ) -> Result<(), Box<dyn Error>> {
+    let domain_id = self::domain_id(domain_id, std::env::var("ROS_DOMAIN_ID"))?;
     if namespaces.len() > scenes.len() {
         return Err(format!(
             "{} --namespace values for {} scene(s): give at most one per scene",
@@ -88,4 +112,39 @@ pub fn node(
         record,
         ipc,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_domain_is_the_flag_then_ros_domain_id_then_0() {
+        let env = |text: &str| Ok(text.to_string());
+        assert_eq!(domain_id(Some(7), env("abc")), Ok(7), "the flag wins");
+        assert_eq!(domain_id(None, env("17")), Ok(17));
+        assert_eq!(
+            domain_id(None, env("")),
+            Ok(0),
+            "empty is unset, as in ROS 2"
+        );
+        assert_eq!(domain_id(None, Err(VarError::NotPresent)), Ok(0));
+        let err = domain_id(None, env("233")).unwrap_err();
+        assert!(
+            err.starts_with("ROS_DOMAIN_ID = 233: must be an integer in [0, 232]"),
+            "{err}"
+        );
+        assert!(err.ends_with("or pass --domain-id"), "{err}");
+        #[cfg(unix)]
+        {
+            use std::ffi::OsString;
+            use std::os::unix::ffi::OsStringExt;
+            let raw = OsString::from_vec(vec![b'1', 0xff]);
+            let err = domain_id(None, Err(VarError::NotUnicode(raw))).unwrap_err();
+            assert!(
+                err.starts_with("ROS_DOMAIN_ID = 1\u{fffd}: must be"),
+                "{err}"
+            );
+        }
+    }
 }

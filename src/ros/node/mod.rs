@@ -20,6 +20,7 @@ mod robot;
 
 use crate::ipc::{Endpoint, ServiceNames};
 use crate::record::{self, Recorder, RobotRecording};
+use crate::ros::names;
 use crate::scene::Scene;
 use crate::sim::Simulation;
 use crate::sim::lockstep::LocalSim;
@@ -101,7 +102,7 @@ pub struct NodeConfig {
     pub robots: Vec<(Scene, String)>,
     /// Pacing against the wall clock.
     pub pacing: Pacing,
-    /// DDS domain.
+    /// DDS domain, in [0, 232] ([`names::MAX_DOMAIN_ID`]).
     pub domain_id: u16,
     /// Publish rates.
     pub rates: PublishRates,
@@ -130,6 +131,8 @@ const LOCKSTEP_IDLE_WAIT: Duration = Duration::from_millis(50);
 
 /// Check a configuration before anything runs.
 fn check(config: &NodeConfig) -> Result<(), Box<dyn Error>> {
+    names::domain_id(&config.domain_id.to_string())
+        .map_err(|e| format!("domain id {}: {e}", config.domain_id))?;
     if config.pacing == Pacing::Lockstep {
         if config.ipc.is_none() {
             return Err(
@@ -214,6 +217,7 @@ pub fn run(config: &NodeConfig) -> Result<(), Box<dyn Error>> {
     }
     let context = Context::with_options(ContextOptions::new().domain_id(config.domain_id))?;
     let mut node = context.new_node(NodeName::new("/", "gelsim")?, NodeOptions::new())?;
+    eprintln!("ROS 2 node /gelsim on DDS domain {}", config.domain_id);
     let spinner = node.spinner()?;
     std::thread::spawn(move || futures::executor::block_on(spinner.spin()));
     let mut robots = Vec::with_capacity(sims.len());
