@@ -1,6 +1,6 @@
-//! `gelsim node`'s DDS domain is checked before anything runs: a bad one stops with exit
-//! code 2 (as every usage error), an error naming the value, where it came from and the
-//! rule, and no recording file.
+//! `gelsim node`'s namespaces and DDS domain are checked before anything runs: a bad one
+//! stops with exit code 2 (as every usage error), an error naming the value, where it came
+//! from and the rule, and no recording file.
 #[path = "common/process.rs"]
 mod process;
 
@@ -36,6 +36,58 @@ fn refused(out: &Output, dir: &Path, says: &[&str], kept: &[&str]) {
         .collect();
     left.sort();
     assert_eq!(left, kept, "nothing recorded:\n{log}");
+}
+
+#[test]
+fn a_bad_namespace_stops_before_anything_is_recorded() {
+    let dir = scratch("node_args", "namespace");
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    std::fs::copy(root.join(SCENE), dir.join("my-walker.yaml")).unwrap();
+    let kept = ["my-walker.yaml"];
+    // The default namespace is the file stem, which is no ROS 2 name here.
+    refused(
+        &node_in(&dir, None, &["my-walker.yaml"]),
+        &dir,
+        &[
+            r#"namespace "/my-walker" is not a valid ROS 2 name: token "my-walker" has '-'"#,
+            "from the scene file name my-walker.yaml: pass --namespace NAME for this scene",
+        ],
+        &kept,
+    );
+    // The second of two scenes: which --namespace to give.
+    let dark = root.join(SCENE).display().to_string();
+    refused(
+        &node_in(&dir, None, &[&dark, "my-walker.yaml"]),
+        &dir,
+        &["this is scene 2 of 2"],
+        &kept,
+    );
+    // Given ones, to the default folder and to a file.
+    refused(
+        &node_in(&dir, None, &["my-walker.yaml", "--namespace", "2w"]),
+        &dir,
+        &[
+            r#"--namespace 2w: namespace "2w" is not a valid ROS 2 name: token "2w" starts with a digit"#,
+        ],
+        &kept,
+    );
+    refused(
+        &node_in(
+            &dir,
+            None,
+            &[
+                "my-walker.yaml",
+                "--namespace",
+                "lab/a__b",
+                "--record",
+                "x.mcap",
+            ],
+        ),
+        &dir,
+        &[r#"token "a__b" has a repeated underscore"#],
+        &kept,
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]

@@ -2,7 +2,7 @@
 
 use crate::ros::names;
 use crate::ros::node::{IpcConfig, NodeConfig, Pacing, PublishRates, RecordTo, run};
-use crate::scene::{Scene, SceneSource};
+use crate::scene::SceneSource;
 use std::env::VarError;
 use std::error::Error;
 
@@ -50,6 +50,60 @@ fn domain_id(flag: Option<u16>, env: Result<String, VarError>) -> Result<u16, St
     })
 }
 
+/// Each robot's namespace: its `--namespace` (given in scene order) or else
+/// `/<scene file stem>`, checked against the ROS 2 name rules and for repeats. A stem
+/// that is no valid name gets an error saying how to give the namespace instead.
+fn robot_namespaces(scenes: &[SceneSource], given: &[String]) -> Result<Vec<String>, String> {
+    if given.len() > scenes.len() {
+        return Err(format!(
+            "{} --namespace values for {} scene(s): give at most one per scene",
+            given.len(),
+            scenes.len()
+        ));
+    }
+    let mut out: Vec<String> = Vec::with_capacity(scenes.len());
+    for (i, source) in scenes.iter().enumerate() {
+        let ns = match given.get(i) {
+            Some(ns) => {
+                names::check_namespace(ns).map_err(|e| format!("--namespace {ns}: {e}"))?;
+                format!("/{}", ns.trim_matches('/'))
+            }
+            None => {
+                let stem = source
+                    .path
+                    .file_stem()
+                    .map_or("robot".into(), |s| s.to_string_lossy());
+                let ns = format!("/{stem}");
+                names::check_namespace(&ns).map_err(|e| {
+                    let which = if scenes.len() == 1 {
+                        String::new()
+                    } else {
+                        format!(
+                            " (the --namespace values name the scenes in order; this is \
+                             scene {} of {})",
+                            i + 1,
+                            scenes.len()
+                        )
+                    };
+                    format!(
+                        "{e}; it is the default, from the scene file name {}: pass \
+                         --namespace NAME for this scene{which}",
+                        source.path.display()
+                    )
+                })?;
+                ns
+            }
+        };
+        if out.contains(&ns) {
+            return Err(format!(
+                "namespace {ns} is used twice: give each robot its own"
+            ));
+        }
+        out.push(ns);
+    }
+    Ok(out)
+}
+
 /// Load every scene (all are checked before anything runs) and run the node.
 #[allow(clippy::too_many_arguments)]
 pub fn node(
@@ -64,37 +118,15 @@ pub fn node(
     record: RecordTo,
 ) -> Result<(), Box<dyn Error>> {
     let domain_id = self::domain_id(domain_id, std::env::var("ROS_DOMAIN_ID"))?;
-    if namespaces.len() > scenes.len() {
-        return Err(format!(
-            "{} --namespace values for {} scene(s): give at most one per scene",
-            namespaces.len(),
-            scenes.len()
-        )
-        .into());
-    }
+    let namespaces = robot_namespaces(scenes, namespaces)?;
     if let Some(d) = duration {
         super::positive_seconds("--duration", d)?;
     }
     let mut robots = Vec::with_capacity(scenes.len());
-    for (i, source) in scenes.iter().enumerate() {
+    for (source, ns) in scenes.iter().zip(namespaces) {
         let scene = source.load()?;
-        let path = &source.path;
         if !source.overrides.is_empty() {
-            eprintln!("{}: changed by {}", path.display(), source.changes());
-        }
-        let ns = match namespaces.get(i) {
-            Some(ns) => format!("/{}", ns.trim_matches('/')),
-            None => format!(
-                "/{}",
-                path.file_stem()
-                    .map_or("robot".into(), |s| s.to_string_lossy())
-            ),
-        };
-        if robots
-            .iter()
-            .any(|(_, other): &(Scene, String)| *other == ns)
-        {
-            return Err(format!("namespace {ns} is used twice: give each robot its own").into());
+            eprintln!("{}: changed by {}", source.path.display(), source.changes());
         }
         robots.push((scene, ns));
     }

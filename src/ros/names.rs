@@ -1,5 +1,5 @@
-//! What the node accepts as its DDS domain id, checked before anything runs (pure
-//! functions, no I/O; the CLI says where a bad value came from).
+//! What the node accepts as a robot's namespace and as its DDS domain id, checked before
+//! anything runs (pure functions, no I/O; the CLI says where a bad value came from).
 
 /// Highest ROS 2 domain id: with the default RTPS port mapping (port base 7400, domain
 /// gain 250) every port of a higher domain is past 65535.
@@ -19,9 +19,90 @@ pub fn domain_id(text: &str) -> Result<u16, String> {
         })
 }
 
+/// Check a robot namespace (`/walker1`, `/lab/walker1`; slashes at either end are
+/// ignored) against the ROS 2 rules for name tokens
+/// (design.ros2.org/articles/topic_and_service_names.html): every token between slashes
+/// is non-empty, of ASCII letters, digits and single underscores, does not start with a
+/// digit and does not end with an underscore; and there is at least one token (the
+/// robot's topics and `<ns>/base_link` frame need one). The error names the namespace,
+/// the token and the rule broken.
+pub fn check_namespace(ns: &str) -> Result<(), String> {
+    let trimmed = ns.trim_matches('/');
+    let broken = |token: &str, rule: &str| {
+        Err(format!(
+            "namespace {ns:?} is not a valid ROS 2 name: {token}{rule} (a namespace is \
+             tokens between slashes, each of ASCII letters, digits and single \
+             underscores, not starting with a digit nor ending with an underscore)"
+        ))
+    };
+    if trimmed.is_empty() {
+        return broken("", "it has no token; give one such as walker1");
+    }
+    for token in trimmed.split('/') {
+        let quoted = format!("token {token:?} ");
+        if token.is_empty() {
+            return broken("", "it has an empty token (`//`)");
+        }
+        if let Some(c) = token
+            .chars()
+            .find(|c| !(c.is_ascii_alphanumeric() || *c == '_'))
+        {
+            return broken(&quoted, &format!("has {c:?}"));
+        }
+        if token.starts_with(|c: char| c.is_ascii_digit()) {
+            return broken(&quoted, "starts with a digit");
+        }
+        if token.contains("__") {
+            return broken(&quoted, "has a repeated underscore");
+        }
+        if token.ends_with('_') {
+            return broken(&quoted, "ends with an underscore");
+        }
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The design article's examples (those that apply to a namespace, which has no
+    /// `~` or `{}` substitutions here), and what the node adds.
+    #[test]
+    fn namespaces_follow_the_ros_2_token_rules() {
+        for good in [
+            "walker1",
+            "/walker1",
+            "/walker1/",
+            "/lab/walker_1",
+            "_hidden",
+            "Foo/BAR",
+        ] {
+            assert_eq!(check_namespace(good), Ok(()), "{good}");
+        }
+        let cases = [
+            ("/my-walker", r#"token "my-walker" has '-'"#),
+            ("/2w", r#"token "2w" starts with a digit"#),
+            ("/123", r#"token "123" starts with a digit"#),
+            ("/foo bar", r#"token "foo bar" has ' '"#),
+            ("/foo//bar", "it has an empty token (`//`)"),
+            ("/foo_/bar", r#"token "foo_" ends with an underscore"#),
+            ("/a__b", r#"token "a__b" has a repeated underscore"#),
+            ("/_", r#"token "_" ends with an underscore"#),
+            ("/~", r#"token "~" has '~'"#),
+            ("/", "it has no token; give one such as walker1"),
+            ("", "it has no token"),
+        ];
+        for (bad, why) in cases {
+            let err = check_namespace(bad).unwrap_err();
+            assert!(
+                err.starts_with(&format!(
+                    "namespace {bad:?} is not a valid ROS 2 name: {why}"
+                )),
+                "{bad}: {err}"
+            );
+        }
+    }
 
     #[test]
     fn domain_ids_are_the_integers_0_to_232() {

@@ -133,6 +133,10 @@ const LOCKSTEP_IDLE_WAIT: Duration = Duration::from_millis(50);
 fn check(config: &NodeConfig) -> Result<(), Box<dyn Error>> {
     names::domain_id(&config.domain_id.to_string())
         .map_err(|e| format!("domain id {}: {e}", config.domain_id))?;
+    // `gelsim node` has checked these, with its hints; here for every other caller.
+    for (_, ns) in &config.robots {
+        names::check_namespace(ns)?;
+    }
     if config.pacing == Pacing::Lockstep {
         if config.ipc.is_none() {
             return Err(
