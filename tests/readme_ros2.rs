@@ -10,6 +10,7 @@ mod process;
 
 use gelsim::ros::convert;
 use gelsim::ros::messages::{FieldCommand, LightCommand, MagneticField};
+use gelsim::ros::node::WORLD_FRAME;
 use gelsim::scene::{Command, Scene};
 use gelsim::sim::Simulation;
 use gelsim::sim::submodels::Drive;
@@ -96,15 +97,18 @@ fn every_topic_pub_line_is_a_command_the_node_accepts() {
             .unwrap_or_else(|| panic!("{topic} is not under the launched {namespace}"));
         let command: Command = match (leaf, type_name.as_str()) {
             ("field", "gelsim_msgs/msg/FieldCommand") => {
-                convert::field_command(&message::<FieldCommand>(&yaml, &type_name)).unwrap()
+                convert::field_command(&message::<FieldCommand>(&yaml, &type_name), WORLD_FRAME)
+                    .unwrap()
             }
             ("light", "gelsim_msgs/msg/LightCommand") => {
                 let msg = message::<LightCommand>(&yaml, &type_name);
-                convert::light_command(&msg, sim.light_direction(&msg.source)).unwrap()
+                convert::light_command(&msg, WORLD_FRAME, sim.light_direction(&msg.source)).unwrap()
             }
-            ("magnetic_field", "sensor_msgs/msg/MagneticField") => {
-                convert::magnetic_field_command(&message::<MagneticField>(&yaml, &type_name))
-            }
+            ("magnetic_field", "sensor_msgs/msg/MagneticField") => convert::magnetic_field_command(
+                &message::<MagneticField>(&yaml, &type_name),
+                WORLD_FRAME,
+            )
+            .unwrap(),
             other => panic!("README publishes {other:?}, which the node does not subscribe"),
         };
         sim.apply(command)

@@ -15,8 +15,9 @@ use gelsim::record::{Rates, Recorder, RobotRecording};
 use gelsim::ros::cdr::from_cdr;
 use gelsim::ros::convert;
 use gelsim::ros::messages::{
-    FieldCommand, FieldStep, LightCommand, MagneticField, PoseStamped, Vector3,
+    FieldCommand, FieldStep, Header, LightCommand, MagneticField, PoseStamped, Vector3,
 };
+use gelsim::ros::node::WORLD_FRAME;
 use gelsim::scene::Scene;
 use gelsim::sim::Simulation;
 use gelsim::sim::submodels::Drive;
@@ -141,7 +142,7 @@ fn record_commanded(file: &Path, scene: &Scene, steps: usize, commands: &[(usize
                     robot.command_input(&mut rec, t, "light", m).unwrap();
                     (
                         "light",
-                        convert::light_command(m, sim.light_direction(&m.source))
+                        convert::light_command(m, WORLD_FRAME, sim.light_direction(&m.source))
                             .map_err(|e| e.to_string()),
                     )
                 }
@@ -149,14 +150,17 @@ fn record_commanded(file: &Path, scene: &Scene, steps: usize, commands: &[(usize
                     robot.command_input(&mut rec, t, "field", m).unwrap();
                     (
                         "field",
-                        convert::field_command(m).map_err(|e| e.to_string()),
+                        convert::field_command(m, WORLD_FRAME).map_err(|e| e.to_string()),
                     )
                 }
                 Cmd::Magnetic(m) => {
                     robot
                         .command_input(&mut rec, t, "magnetic_field", m)
                         .unwrap();
-                    ("magnetic_field", Ok(convert::magnetic_field_command(m)))
+                    (
+                        "magnetic_field",
+                        convert::magnetic_field_command(m, WORLD_FRAME).map_err(|e| e.to_string()),
+                    )
                 }
             };
             taken.push((leaf, command));
@@ -184,11 +188,23 @@ fn commands() -> Vec<(usize, Cmd)> {
         (20, Cmd::Light(light("side", 10.0, None))),
         (40, Cmd::Light(light("bottom", -5.0, Some([0.0, 0.0, 1.0])))),
         (40, Cmd::Light(light("top", 100.0, Some([0.0, 0.0, -1.0])))),
-        // A constant field, a rotating one, and an unknown kind (rejected).
+        // A constant field, one in another frame (rejected by conversion), a rotating
+        // one, and an unknown kind (rejected).
         (
             60,
             Cmd::Magnetic(MagneticField {
                 magnetic_field: Vector3::from([0.0, 0.0, 0.01]),
+                ..MagneticField::default()
+            }),
+        ),
+        (
+            60,
+            Cmd::Magnetic(MagneticField {
+                header: Header {
+                    frame_id: "odom".into(),
+                    ..Header::default()
+                },
+                magnetic_field: Vector3::from([0.0, 0.01, 0.0]),
                 ..MagneticField::default()
             }),
         ),
@@ -208,14 +224,14 @@ fn a_recording_with_accepted_and_rejected_commands_is_reproduced() {
     let robot = &report.robots[0];
     assert_eq!(robot.drive, "commanded");
     assert_eq!(robot.commands_accepted, 4, "{report:?}");
-    assert_eq!(robot.commands_rejected, 3, "{report:?}");
-    assert_eq!(report.matched["/walker/command_outcomes"], 7);
+    assert_eq!(robot.commands_rejected, 4, "{report:?}");
+    assert_eq!(report.matched["/walker/command_outcomes"], 8);
     assert_eq!(robot.steps, 120);
 
     // The CLI says so too.
     let out = gelsim().arg("resim").arg(&file).output().unwrap();
     assert!(out.status.success(), "{}", text(&out));
-    assert!(text(&out).contains("7 command(s) re-applied (3 rejected again)"));
+    assert!(text(&out).contains("8 command(s) re-applied (4 rejected again)"));
 
     // Without the commands the re-simulation departs at the first step after they land.
     let bare = dir.join("bare.mcap");

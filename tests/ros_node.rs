@@ -142,10 +142,11 @@ fn peer_drives_two_walkers_and_bad_commands_are_counted() {
             mt * 1e-3
         )
     };
-    let (lit_out, dark_out, bad_out) = (
+    let (lit_out, dark_out, bad_out, frame_out) = (
         dir.join("lit.json"),
         dir.join("dark.json"),
         dir.join("bad.json"),
+        dir.join("frame.json"),
     );
     // Each namespace gets its own field (16 and 14 mT): each robot must report its own.
     // 16 mT for the lit walker: its gait is clear there (tests/walker.rs).
@@ -173,6 +174,14 @@ fn peer_drives_two_walkers_and_bad_commands_are_counted() {
             ],
             &bad_out,
         ),
+        // A raw field in another frame (rejected).
+        peer(
+            &python,
+            d,
+            "/lit",
+            &["--magnetic-field", "0,0,0.01", "--frame-id", "odom"],
+            &frame_out,
+        ),
     ];
     std::thread::sleep(Duration::from_millis(500));
     let recording = dir.join("node.mcap");
@@ -190,7 +199,10 @@ fn peer_drives_two_walkers_and_bad_commands_are_counted() {
     let output = node.wait_with_output().unwrap();
     let log = String::from_utf8_lossy(&output.stderr);
     assert!(output.status.success(), "node failed:\n{log}");
-    for (p, what) in peers.into_iter().zip(["lit peer", "dark peer", "bad peer"]) {
+    for (p, what) in peers
+        .into_iter()
+        .zip(["lit peer", "dark peer", "bad peer", "frame peer"])
+    {
         assert!(
             finish(p, what, Duration::from_secs(60)).success(),
             "{what} failed"
@@ -251,16 +263,18 @@ fn peer_drives_two_walkers_and_bad_commands_are_counted() {
         .parse()
         .unwrap();
     eprintln!("/lit rejected {rejected} command(s); node log:\n{log}");
-    assert!(rejected >= 3, "rejected {rejected}; node log:\n{log}");
+    assert!(rejected >= 4, "rejected {rejected}; node log:\n{log}");
     assert_eq!(
         diagnostic(&dark_r, "/dark", "rejected_commands"),
         "0",
         "bad commands went to /lit only"
     );
-    assert!(
-        log.contains("intensity_w_per_m2"),
-        "the warning names the field:\n{log}"
-    );
+    for field in [
+        "intensity_w_per_m2",
+        "MagneticField.header.frame_id = \"odom\"",
+    ] {
+        assert!(log.contains(field), "the warning names {field}:\n{log}");
+    }
     // The recording holds every command received, with its outcome, read back by
     // mcap-ros2-support and rosbags.
     let readers = python_env::python_with(&[

@@ -657,16 +657,16 @@ fn reapply(
             match leaf.as_str() {
                 "light" => {
                     let msg: LightCommand = from_cdr(payload).map_err(undecodable)?;
-                    convert::light_command(&msg, r.sim.light_direction(&msg.source))
+                    convert::light_command(&msg, WORLD_FRAME, r.sim.light_direction(&msg.source))
                         .map_err(|e| e.to_string())
                 }
                 "field" => {
                     let msg: FieldCommand = from_cdr(payload).map_err(undecodable)?;
-                    convert::field_command(&msg).map_err(|e| e.to_string())
+                    convert::field_command(&msg, WORLD_FRAME).map_err(|e| e.to_string())
                 }
                 "magnetic_field" => {
                     let msg: MagneticField = from_cdr(payload).map_err(undecodable)?;
-                    Ok(convert::magnetic_field_command(&msg))
+                    convert::magnetic_field_command(&msg, WORLD_FRAME).map_err(|e| e.to_string())
                 }
                 _ => return Err(bad(format!("an outcome for unknown input {input}"))),
             }

@@ -8,9 +8,10 @@
 //! [`magnetic_field`], [`clock`].
 //!
 //! Incoming: [`light_command`], [`field_command`], [`magnetic_field_command`]. They check
-//! only the *structure* of a message (a known `kind`, a `sense` of ±1, a direction to keep);
-//! ranges and finiteness are left to [`Command::validate`] (run by `Simulation::apply`),
-//! which names the scene key and the allowed range, so the rules live in one place.
+//! only the *structure* of a message (a `header.frame_id` of the world frame, a known
+//! `kind`, a `sense` of ±1, a direction to keep); ranges and finiteness are left to
+//! [`Command::validate`] (run by `Simulation::apply`), which names the scene key and the
+//! allowed range, so the rules live in one place.
 
 use std::f64::consts::TAU;
 use std::fmt;
@@ -163,7 +164,21 @@ impl fmt::Display for Malformed {
 #[error("{}", .0.iter().map(|m| m.to_string()).collect::<Vec<_>>().join("; "))]
 pub struct ConvertError(pub Vec<Malformed>);
 
-/// A [`Command::Light`] for `msg`.
+/// The problem with a command's `header.frame_id`, if any: its vectors are taken in
+/// `world_frame` as they are (the node looks up no transforms), so the frame must be that
+/// one or empty (unset).
+fn frame_problem(frame_id: &str, message: &str, world_frame: &str) -> Option<Malformed> {
+    (!frame_id.is_empty() && frame_id != world_frame).then(|| Malformed {
+        field: format!("{message}.header.frame_id"),
+        value: format!("{frame_id:?}"),
+        problem: format!(
+            "must be \"\" or {world_frame:?}: the node takes command vectors in its world frame \
+             and transforms none"
+        ),
+    })
+}
+
+/// A [`Command::Light`] for `msg`, whose direction and spot are in `world_frame`.
 ///
 /// With `has_direction` false the source keeps its direction, which the caller knows (the
 /// scene's `lights[].direction` or the last command for the source): pass it as
@@ -171,38 +186,50 @@ pub struct ConvertError(pub Vec<Malformed>);
 /// lights everything.
 pub fn light_command(
     msg: &LightCommand,
+    world_frame: &str,
     current_direction: Option<[f64; 3]>,
 ) -> Result<Command, ConvertError> {
+    let mut problems: Vec<Malformed> =
+        frame_problem(&msg.header.frame_id, "LightCommand", world_frame)
+            .into_iter()
+            .collect();
     let direction = if msg.has_direction {
-        msg.direction.into()
+        Some(msg.direction.into())
     } else {
-        current_direction.ok_or_else(|| {
-            ConvertError(vec![Malformed {
-                field: "LightCommand.has_direction".into(),
-                value: "false".into(),
-                problem: format!(
-                    "light source {:?} has no direction to keep; set has_direction and direction",
-                    msg.source
-                ),
-            }])
-        })?
+        current_direction
     };
+    if direction.is_none() {
+        problems.push(Malformed {
+            field: "LightCommand.has_direction".into(),
+            value: "false".into(),
+            problem: format!(
+                "light source {:?} has no direction to keep; set has_direction and direction",
+                msg.source
+            ),
+        });
+    }
     let spot = msg.has_spot.then_some(Spot {
         center_m: [msg.spot_center_x_m, msg.spot_center_y_m],
         radius_m: msg.spot_radius_m,
     });
-    Ok(Command::Light(Light::new(
-        msg.source.clone(),
-        direction,
-        msg.intensity_w_per_m2,
-        spot,
-    )))
+    match direction {
+        Some(direction) if problems.is_empty() => Ok(Command::Light(Light::new(
+            msg.source.clone(),
+            direction,
+            msg.intensity_w_per_m2,
+            spot,
+        ))),
+        _ => Err(ConvertError(problems)),
+    }
 }
 
-/// A [`Command::Field`] for `msg`: its `field` when `program` is empty, otherwise the
-/// program of timed steps (`repeat` as given).
-pub fn field_command(msg: &FieldCommand) -> Result<Command, ConvertError> {
-    let mut problems = Vec::new();
+/// A [`Command::Field`] for `msg`, whose vectors are in `world_frame`: its `field` when
+/// `program` is empty, otherwise the program of timed steps (`repeat` as given).
+pub fn field_command(msg: &FieldCommand, world_frame: &str) -> Result<Command, ConvertError> {
+    let mut problems: Vec<Malformed> =
+        frame_problem(&msg.header.frame_id, "FieldCommand", world_frame)
+            .into_iter()
+            .collect();
     let spec = if msg.program.is_empty() {
         field_spec(&msg.field, "FieldCommand.field", &mut problems)
     } else {
@@ -229,12 +256,17 @@ pub fn field_command(msg: &FieldCommand) -> Result<Command, ConvertError> {
     }
 }
 
-/// A raw sensor_msgs/MagneticField (its frame is taken as the world frame) becomes a
-/// constant field.
-pub fn magnetic_field_command(msg: &MagneticField) -> Command {
-    Command::Field(FieldSpec::Constant(Constant {
-        vector_t: msg.magnetic_field.into(),
-    }))
+/// A raw sensor_msgs/MagneticField in `world_frame` becomes a constant field.
+pub fn magnetic_field_command(
+    msg: &MagneticField,
+    world_frame: &str,
+) -> Result<Command, ConvertError> {
+    match frame_problem(&msg.header.frame_id, "MagneticField", world_frame) {
+        Some(problem) => Err(ConvertError(vec![problem])),
+        None => Ok(Command::Field(FieldSpec::Constant(Constant {
+            vector_t: msg.magnetic_field.into(),
+        }))),
+    }
 }
 
 fn vector(v: &Vector3) -> Value {
@@ -317,6 +349,9 @@ mod tests {
     use crate::ros::messages::RosMessage;
     use crate::sim::build::field_program;
     use crate::sim::observation::{LimbShape, PieceState};
+
+    /// The world frame of these tests (the node's is `world` too).
+    const WORLD: &str = "world";
 
     fn observation(arm_span_m: Option<f64>) -> Observation {
         Observation {
@@ -423,7 +458,7 @@ mod tests {
             field: rotating_step(),
             ..FieldCommand::default()
         };
-        let from_ros = validated(field_command(&msg));
+        let from_ros = validated(field_command(&msg, WORLD));
         let from_yaml = spec(
             "{kind: rotating, amplitude_t: 0.012, frequency_hz: 0.5, phase_deg: 90, \
              sense: cw, offset_t: [0, 0.001, 0], basis_u: [1, 0, 0], basis_v: [0, 0, 1]}",
@@ -471,7 +506,7 @@ mod tests {
             ..FieldCommand::default()
         };
         assert_eq!(
-            validated(field_command(&msg)),
+            validated(field_command(&msg, WORLD)),
             spec(
                 "kind: program
 repeat: true
@@ -499,7 +534,7 @@ steps:
             ..FieldCommand::default()
         };
         assert_eq!(
-            field_command(&msg).unwrap_err().to_string(),
+            field_command(&msg, WORLD).unwrap_err().to_string(),
             "FieldCommand.field.kind = 7: must be one of OFF=0, CONSTANT=1, ROTATING=2, \
              OSCILLATING=3"
         );
@@ -520,7 +555,7 @@ steps:
             ],
             ..FieldCommand::default()
         };
-        let err = field_command(&msg).unwrap_err();
+        let err = field_command(&msg, WORLD).unwrap_err();
         assert_eq!(err.0.len(), 2, "{err}");
         assert_eq!(err.0[0].field, "FieldCommand.program[1].sense");
         assert_eq!(err.0[1].field, "FieldCommand.program[2].kind");
@@ -534,7 +569,7 @@ steps:
             },
             ..FieldCommand::default()
         };
-        validated(field_command(&msg));
+        validated(field_command(&msg, WORLD));
     }
 
     #[test]
@@ -547,7 +582,7 @@ steps:
             },
             ..FieldCommand::default()
         };
-        let mut command = field_command(&msg).expect("structurally fine");
+        let mut command = field_command(&msg, WORLD).expect("structurally fine");
         let violations = command.validate().unwrap_err();
         let keys: Vec<&str> = violations.iter().map(|v| v.key.as_str()).collect();
         assert_eq!(keys, ["field.amplitude_t", "field.frequency_hz"]);
@@ -559,7 +594,7 @@ steps:
             },
             ..FieldCommand::default()
         };
-        let violations = field_command(&msg).unwrap().validate().unwrap_err();
+        let violations = field_command(&msg, WORLD).unwrap().validate().unwrap_err();
         assert_eq!(violations[0].key, "field.basis_u");
     }
 
@@ -572,7 +607,7 @@ steps:
             },
             ..FieldCommand::default()
         };
-        let FieldSpec::Rotating(r) = validated(field_command(&msg)) else {
+        let FieldSpec::Rotating(r) = validated(field_command(&msg, WORLD)) else {
             panic!("not rotating")
         };
         assert!((r.phase_deg - 0.5 * 360.0 - 0.25f64.to_degrees()).abs() < 1e-9);
@@ -584,7 +619,7 @@ steps:
             magnetic_field: [0.0, 0.003, 0.0].into(),
             ..MagneticField::default()
         };
-        let mut c = magnetic_field_command(&msg);
+        let mut c = magnetic_field_command(&msg, WORLD).unwrap();
         c.validate().unwrap();
         assert_eq!(
             c,
@@ -605,7 +640,7 @@ steps:
             spot_radius_m: 0.003,
             ..LightCommand::default()
         };
-        let mut c = light_command(&msg, Some([1.0, 0.0, 0.0])).unwrap();
+        let mut c = light_command(&msg, WORLD, Some([1.0, 0.0, 0.0])).unwrap();
         c.validate().unwrap();
         let Command::Light(light) = c else {
             panic!("not a light")
@@ -628,12 +663,13 @@ steps:
             has_spot: false,
             ..msg.clone()
         };
-        let Command::Light(light) = light_command(&keep, Some([0.0, -1.0, 0.0])).unwrap() else {
+        let Command::Light(light) = light_command(&keep, WORLD, Some([0.0, -1.0, 0.0])).unwrap()
+        else {
             panic!("not a light")
         };
         assert_eq!((light.direction, light.spot), ([0.0, -1.0, 0.0], None));
         assert_eq!(
-            light_command(&keep, None).unwrap_err().0[0].field,
+            light_command(&keep, WORLD, None).unwrap_err().0[0].field,
             "LightCommand.has_direction"
         );
 
@@ -643,8 +679,81 @@ steps:
             spot_radius_m: 0.0,
             ..msg
         };
-        let violations = light_command(&bad, None).unwrap().validate().unwrap_err();
+        let violations = light_command(&bad, WORLD, None)
+            .unwrap()
+            .validate()
+            .unwrap_err();
         let keys: Vec<&str> = violations.iter().map(|v| v.key.as_str()).collect();
         assert_eq!(keys, ["light.intensity_w_per_m2", "light.spot.radius_m"]);
+    }
+
+    /// A command's vectors are taken in the world frame as they are, so a frame_id other
+    /// than the world frame (or unset) makes it malformed, with the field named; the
+    /// world frame and "" are accepted alike.
+    #[test]
+    fn commands_in_another_frame_are_malformed() {
+        let header = |frame_id: &str| Header {
+            frame_id: frame_id.into(),
+            ..Header::default()
+        };
+        let light = |frame_id: &str| LightCommand {
+            header: header(frame_id),
+            source: "bottom".into(),
+            has_direction: true,
+            direction: [0.0, 0.0, 1.0].into(),
+            ..LightCommand::default()
+        };
+        let field = |frame_id: &str| FieldCommand {
+            header: header(frame_id),
+            field: rotating_step(),
+            ..FieldCommand::default()
+        };
+        let raw = |frame_id: &str| MagneticField {
+            header: header(frame_id),
+            magnetic_field: [0.0, 0.0, 0.01].into(),
+            ..MagneticField::default()
+        };
+        for ok in ["", WORLD] {
+            assert!(light_command(&light(ok), WORLD, None).is_ok(), "{ok:?}");
+            assert!(field_command(&field(ok), WORLD).is_ok(), "{ok:?}");
+            assert!(magnetic_field_command(&raw(ok), WORLD).is_ok(), "{ok:?}");
+        }
+        let rule = r#"must be "" or "world": the node takes command vectors in its world frame and transforms none"#;
+        assert_eq!(
+            light_command(&light("odom"), WORLD, None)
+                .unwrap_err()
+                .to_string(),
+            format!(r#"LightCommand.header.frame_id = "odom": {rule}"#)
+        );
+        assert_eq!(
+            field_command(&field("walker/base_link"), WORLD)
+                .unwrap_err()
+                .to_string(),
+            format!(r#"FieldCommand.header.frame_id = "walker/base_link": {rule}"#)
+        );
+        // tf2 frame ids carry no leading slash: "/world" is another name.
+        assert_eq!(
+            magnetic_field_command(&raw("/world"), WORLD)
+                .unwrap_err()
+                .to_string(),
+            format!(r#"MagneticField.header.frame_id = "/world": {rule}"#)
+        );
+        // Every problem at once: the frame and the direction a new source lacks.
+        let both = LightCommand {
+            has_direction: false,
+            ..light("map")
+        };
+        let fields: Vec<String> = light_command(&both, WORLD, None)
+            .unwrap_err()
+            .0
+            .into_iter()
+            .map(|m| m.field)
+            .collect();
+        assert_eq!(
+            fields,
+            ["LightCommand.header.frame_id", "LightCommand.has_direction"]
+        );
+        // The world frame is the caller's: another node's "odom" world accepts "odom".
+        assert!(field_command(&field("odom"), "odom").is_ok());
     }
 }

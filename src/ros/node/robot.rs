@@ -143,7 +143,7 @@ impl RobotIo {
                 recording,
                 &mut outcomes,
                 |m| {
-                    convert::light_command(m, sim.light_direction(&m.source))
+                    convert::light_command(m, WORLD_FRAME, sim.light_direction(&m.source))
                         .map_err(|e| e.to_string())
                 },
             );
@@ -154,7 +154,7 @@ impl RobotIo {
                 rec,
                 recording,
                 &mut outcomes,
-                |m| convert::field_command(m).map_err(|e| e.to_string()),
+                |m| convert::field_command(m, WORLD_FRAME).map_err(|e| e.to_string()),
             );
             take(
                 &self.magnetic_field,
@@ -163,7 +163,7 @@ impl RobotIo {
                 rec,
                 recording,
                 &mut outcomes,
-                |m| Ok(convert::magnetic_field_command(m)),
+                |m| convert::magnetic_field_command(m, WORLD_FRAME).map_err(|e| e.to_string()),
             );
         }
         for (topic, had_input, outcome) in outcomes {
