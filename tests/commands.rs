@@ -57,6 +57,37 @@ fn a_light_command_bends_the_strip() {
     assert!(sim.rest_shapes()[4].curvature_per_m < -10.0);
 }
 
+/// A light command for a source the scene does not have adds it (documented in
+/// gelsim_msgs/LightCommand): the new source lights the strip from its side, the scene's
+/// own source is kept, and a second command for the new name changes it, adding no other.
+#[test]
+fn a_light_command_for_a_new_source_adds_it() {
+    let mut sim = commanded();
+    sim.apply(Command::Light(Light::new(
+        "top",
+        [0.0, 0.0, -3.0],
+        960.0,
+        None,
+    )))
+    .unwrap();
+    assert_eq!(sim.light_names().collect::<Vec<_>>(), ["bottom", "top"]);
+    assert_eq!(sim.light_direction("top"), Some([0.0, 0.0, -1.0]));
+    assert_eq!(sim.light_direction("bottom"), Some([0.0, 0.0, 1.0]));
+    sim.run_until(20.0, |_| {}).unwrap();
+    // Lit from above it curls the other way from a_light_command_bends_the_strip's
+    // (κ > 0 curls toward the top face).
+    let kappa = sim.rest_shapes()[4].curvature_per_m;
+    assert!(kappa > 10.0, "{kappa}");
+    sim.apply(Command::Light(Light::new(
+        "top",
+        [0.0, 0.0, -1.0],
+        0.0,
+        None,
+    )))
+    .unwrap();
+    assert_eq!(sim.light_names().count(), 2, "changed, not added again");
+}
+
 #[test]
 fn a_field_command_starts_at_the_next_step_with_its_own_time_origin() {
     let mut sim = commanded();

@@ -174,12 +174,20 @@ fn peer_drives_two_walkers_and_bad_commands_are_counted() {
             ],
             &bad_out,
         ),
-        // A raw field in another frame (rejected).
+        // A raw field in another frame (rejected), and a dark light the scene lacks
+        // (added, with a note: it leaves the walker as it is).
         peer(
             &python,
             d,
             "/lit",
-            &["--magnetic-field", "0,0,0.01", "--frame-id", "odom"],
+            &[
+                "--magnetic-field",
+                "0,0,0.01",
+                "--frame-id",
+                "odom",
+                "--light",
+                r#"{"source": "uv", "intensity_w_per_m2": 0, "direction": [0, 0, -1]}"#,
+            ],
             &frame_out,
         ),
     ];
@@ -275,6 +283,10 @@ fn peer_drives_two_walkers_and_bad_commands_are_counted() {
     ] {
         assert!(log.contains(field), "the warning names {field}:\n{log}");
     }
+    assert!(
+        log.contains("note: /lit/light: added light source \"uv\" (the robot had: bottom)"),
+        "{log}"
+    );
     // The recording holds every command received, with its outcome, read back by
     // mcap-ros2-support and rosbags.
     let readers = python_env::python_with(&[

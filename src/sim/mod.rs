@@ -528,6 +528,9 @@ impl Simulation {
                 chem.wake(self.time_s);
                 self.stepper.forget_history();
                 let source = build::light_source(&light);
+                // A command for a source the robot does not have adds it: documented
+                // (gelsim_msgs/LightCommand, `Command::Light`), so that a planner can bring
+                // in a light the scene lacks.
                 match self.lights.iter_mut().find(|l| l.name == source.name) {
                     Some(existing) => *existing = source,
                     None => self.lights.push(source),
@@ -545,6 +548,11 @@ impl Simulation {
             }
         }
         Ok(())
+    }
+
+    /// Names of the light sources, the scene's first, then those added by commands.
+    pub fn light_names(&self) -> impl Iterator<Item = &str> {
+        self.lights.iter().map(|l| l.name.as_str())
     }
 
     /// Propagation direction of the light source `name`, if the simulation has it.

@@ -10,6 +10,7 @@ use crate::ros::messages::{
     BodyState, DiagnosticStatus, FieldCommand, LegSpan, LightCommand, MagneticField, MarkerArray,
     PoseStamped, RosMessage,
 };
+use crate::scene::Command;
 use crate::sim::Simulation;
 use crate::sim::lockstep::{LocalSim, LockstepError};
 use crate::sim::observation::Observation;
@@ -167,7 +168,15 @@ impl RobotIo {
             );
         }
         for (topic, had_input, outcome) in outcomes {
+            let added = outcome.as_ref().ok().and_then(|c| new_light_source(sim, c));
             let result = outcome.and_then(|command| sim.apply(command).map_err(|e| e.to_string()));
+            if let (Ok(()), Some((name, had))) = (&result, added) {
+                // Documented, but a misspelt source name does it too: say so.
+                eprintln!(
+                    "note: {}/{topic}: added light source {name:?} (the robot had: {had})",
+                    self.namespace
+                );
+            }
             if let Some(r) = self.recording.as_mut() {
                 rec.with(t, |rec| {
                     r.command_outcome(rec, t, topic, had_input, &result)
@@ -280,6 +289,23 @@ impl RobotIo {
     }
 }
 
+/// For a light command naming a source `sim` does not have (which adds it, when
+/// accepted): the name and the sources it has (`none` when it has none).
+fn new_light_source(sim: &Simulation, command: &Command) -> Option<(String, String)> {
+    match command {
+        Command::Light(light) if sim.light_direction(&light.name).is_none() => {
+            let had: Vec<&str> = sim.light_names().collect();
+            let had = if had.is_empty() {
+                "none".to_string()
+            } else {
+                had.join(", ")
+            };
+            Some((light.name.clone(), had))
+        }
+        _ => None,
+    }
+}
+
 /// Take every sample waiting on `sub`, recording it (when recording) and converting it
 /// with `to_command`; a sample that does not even deserialise is a rejected command too
 /// (with no input recorded).
@@ -290,10 +316,10 @@ pub(super) fn take<M: RosMessage + 'static, F>(
     time_s: f64,
     rec: &mut Recording,
     recording: &mut Option<RobotRecording>,
-    out: &mut Vec<(&'static str, bool, Result<crate::scene::Command, String>)>,
+    out: &mut Vec<(&'static str, bool, Result<Command, String>)>,
     to_command: F,
 ) where
-    F: Fn(&M) -> Result<crate::scene::Command, String>,
+    F: Fn(&M) -> Result<Command, String>,
 {
     loop {
         match sub.take() {
