@@ -18,7 +18,8 @@ use process::{gelsim, scratch, text};
 use serde::Serialize;
 use serde::de::DeserializeOwned;
 use serde_norway::Value;
-use std::process::Command as Process;
+use std::path::Path;
+use std::process::{Command as Process, Output};
 
 const README: &str = include_str!("../README.md");
 
@@ -119,69 +120,183 @@ fn every_topic_pub_line_is_a_command_the_node_accepts() {
 }
 
 /// Minimal stand-ins for the `launch` classes the launch file uses: arguments keep their
-/// defaults unless given as `name:=value`, and the command line is printed as JSON.
+/// defaults unless given as `name:=value`, an `OpaqueFunction` is called with them (as
+/// `ros2 launch` calls it with its context), and the one command line is printed as JSON.
+/// The file runs as `ros2 launch` loads it, as a module whose `__file__` is its path.
 const LAUNCH_STUB: &str = r#"
-import json, os, sys, types
+import json, sys, types
+path = sys.argv[1]
 overrides = dict(a.split(":=", 1) for a in sys.argv[2:])
 class LaunchConfiguration:
     def __init__(self, name): self.name = name
-class EnvironmentVariable:
-    def __init__(self, name, default_value=""): self.value = os.environ.get(name, default_value)
+    def perform(self, context): return context[self.name]
 class DeclareLaunchArgument:
     def __init__(self, name, default_value=None, description=""): self.name, self.default = name, default_value
 class ExecuteProcess:
     def __init__(self, cmd, output=None): self.cmd = cmd
+class OpaqueFunction:
+    def __init__(self, function): self.function = function
 class LaunchDescription:
     def __init__(self, entities): self.entities = entities
 launch = types.ModuleType("launch"); launch.LaunchDescription = LaunchDescription
 actions = types.ModuleType("launch.actions")
 actions.DeclareLaunchArgument, actions.ExecuteProcess = DeclareLaunchArgument, ExecuteProcess
-subs = types.ModuleType("launch.substitutions")
-subs.EnvironmentVariable, subs.LaunchConfiguration = EnvironmentVariable, LaunchConfiguration
+actions.OpaqueFunction = OpaqueFunction
+subs = types.ModuleType("launch.substitutions"); subs.LaunchConfiguration = LaunchConfiguration
 sys.modules.update({"launch": launch, "launch.actions": actions, "launch.substitutions": subs})
-spec = {}
-exec(compile(open(sys.argv[1]).read(), sys.argv[1], "exec"), spec)
+spec = {"__file__": path, "__name__": "gelsim_node_launch"}
+exec(compile(open(path).read(), path, "exec"), spec)
 entities = spec["generate_launch_description"]().entities
-values = {}
-for e in entities:
-    if isinstance(e, DeclareLaunchArgument):
-        d = e.default.value if isinstance(e.default, EnvironmentVariable) else e.default
-        values[e.name] = overrides.get(e.name, d)
-unknown = set(overrides) - set(values)
+context = {e.name: overrides.get(e.name, e.default)
+           for e in entities if isinstance(e, DeclareLaunchArgument)}
+unknown = set(overrides) - set(context)
 assert not unknown, f"not launch arguments: {unknown}"
-(process,) = [e for e in entities if isinstance(e, ExecuteProcess)]
-print(json.dumps([values[p.name] if isinstance(p, LaunchConfiguration) else p for p in process.cmd]))
+processes = []
+for e in entities:
+    if isinstance(e, OpaqueFunction):
+        processes += e.function(context)
+    elif isinstance(e, ExecuteProcess):
+        processes.append(e)
+(process,) = processes
+assert all(isinstance(a, str) for a in process.cmd), process.cmd
+print(json.dumps(process.cmd))
 "#;
+
+/// The launch file's `gelsim node` command line for `args` (`name:=value`), evaluated in
+/// `cwd` as `ros2 launch` would evaluate it there; Err with the output if it fails.
+fn launch_command(cwd: &Path, args: &[&str]) -> Result<Vec<String>, String> {
+    let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("launch_configs/gelsim_node.launch.py");
+    let out = Process::new("python3")
+        .current_dir(cwd)
+        .args(["-c", LAUNCH_STUB])
+        .arg(&file)
+        .args(args)
+        .output()
+        .expect("python3");
+    if out.status.success() {
+        Ok(serde_json::from_slice(&out.stdout).unwrap())
+    } else {
+        Err(text(&out))
+    }
+}
+
+/// `gelsim node` run as the launch file starts it: from `cwd`, with ROS_DOMAIN_ID as
+/// `ros2 launch` passes its environment on (domain 231 is used by no other test).
+fn launched(cwd: &Path, argv: &[String]) -> Output {
+    assert_eq!(argv[..2], ["gelsim", "node"], "{argv:?}");
+    gelsim()
+        .current_dir(cwd)
+        .args(&argv[1..])
+        .env("ROS_DOMAIN_ID", "231")
+        .output()
+        .unwrap()
+}
 
 #[test]
 fn the_launch_line_runs_gelsim_node() {
     let line = &readme_lines("ros2 launch")[0];
     let words: Vec<&str> = line.split_whitespace().collect();
-    assert_eq!(words[..2], ["ros2", "launch"], "{line}");
-    let root = env!("CARGO_MANIFEST_DIR");
-    let out = Process::new("python3")
-        .args(["-c", LAUNCH_STUB, &format!("{root}/{}", words[2])])
-        .args(&words[3..])
-        .env("ROS_DOMAIN_ID", "231")
-        .output()
-        .expect("python3");
-    assert!(out.status.success(), "{}", text(&out));
-    let argv: Vec<String> = serde_json::from_slice(&out.stdout).unwrap();
-    assert_eq!(argv[..2], ["gelsim", "node"], "{argv:?}");
-    // The same command, as `ros2 launch` would start it from the repository root, for a
-    // moment of sim time (domain 231 is used by no other test).
+    assert_eq!(
+        words[..3],
+        ["ros2", "launch", "launch_configs/gelsim_node.launch.py"],
+        "{line}"
+    );
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    // From the repository root, as the README's line runs, for a moment of sim time.
     let dir = scratch("readme_ros2", "launch");
-    let record_dir = argv.iter().position(|a| a == "--record-dir").unwrap() + 1;
-    let mut argv = argv;
-    argv[record_dir] = dir.join("recordings").display().to_string();
-    let run = gelsim()
-        .current_dir(root)
-        .args(&argv[1..])
-        .args(["--duration", "0.2"])
-        .output()
-        .unwrap();
+    let record_dir = format!("record_dir:={}", dir.join("recordings").display());
+    let mut args = words[3..].to_vec();
+    args.extend([record_dir.as_str(), "duration:=0.2"]);
+    let argv = launch_command(root, &args).unwrap();
+    let run = launched(root, &argv);
     assert!(run.status.success(), "{argv:?}: {}", text(&run));
+    // No --domain-id: the node takes ROS_DOMAIN_ID from the environment.
+    assert!(!argv.iter().any(|a| a == "--domain-id"), "{argv:?}");
+    assert!(text(&run).contains("on DDS domain 231\n"), "{}", text(&run));
     let recorded = std::fs::read_dir(dir.join("recordings")).unwrap().count();
     assert_eq!(recorded, 1, "one recording in the launch's record_dir");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Every launch argument becomes its `gelsim node` flag; the default scene is found from
+/// any directory, and the changes, the duration and `record:=false` act as those flags do.
+#[test]
+fn launch_arguments_become_gelsim_node_flags() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let dir = scratch("readme_ros2", "launch_args");
+    let argv = launch_command(
+        &dir,
+        &[
+            "set:=solver.dt_s=0.002; field.frequency_hz=0.5;",
+            "duration:=0.2",
+            "record:=false",
+            "namespace:=w2",
+        ],
+    )
+    .unwrap();
+    let scene = format!("{root}/launch_configs/walker_floor_lit.yaml");
+    assert_eq!(
+        argv,
+        [
+            "gelsim",
+            "node",
+            &scene,
+            "--namespace",
+            "w2",
+            "--rate",
+            "1",
+            "--set",
+            "solver.dt_s=0.002",
+            "--set",
+            "field.frequency_hz=0.5",
+            "--duration",
+            "0.2",
+            "--no-record",
+        ]
+    );
+    let run = launched(&dir, &argv);
+    let log = text(&run);
+    assert!(run.status.success(), "{argv:?}: {log}");
+    assert!(
+        log.contains("walker_floor_lit.yaml: changed by solver.dt_s=0.002, field.frequency_hz=0.5"),
+        "{log}"
+    );
+    assert!(log.contains("stopped at t = 0.200 s sim"), "{log}");
+    assert_eq!(
+        std::fs::read_dir(&dir).unwrap().count(),
+        0,
+        "record:=false: nothing recorded"
+    );
+    // The rest (not run: a lockstep node waits for a client's step).
+    let argv = launch_command(
+        &dir,
+        &[
+            "rate:=lockstep",
+            "ipc:=True",
+            "domain_id:=7",
+            "record_dir:=/tmp/r",
+        ],
+    )
+    .unwrap();
+    assert_eq!(
+        argv[3..],
+        [
+            "--namespace",
+            "walker1",
+            "--rate",
+            "lockstep",
+            "--domain-id",
+            "7",
+            "--record-dir",
+            "/tmp/r",
+            "--ipc",
+        ]
+    );
+    // A switch that is neither true nor false stops the launch, naming it.
+    let err = launch_command(&dir, &["record:=maybe"]).unwrap_err();
+    assert!(
+        err.contains("launch argument record:=maybe: must be true or false"),
+        "{err}"
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }
