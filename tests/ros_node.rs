@@ -142,10 +142,11 @@ fn peer_drives_two_walkers_and_bad_commands_are_counted() {
             mt * 1e-3
         )
     };
-    let (lit_out, dark_out, bad_out) = (
+    let (lit_out, dark_out, bad_out, frame_out) = (
         dir.join("lit.json"),
         dir.join("dark.json"),
         dir.join("bad.json"),
+        dir.join("frame.json"),
     );
     // Each namespace gets its own field (16 and 14 mT): each robot must report its own.
     // 16 mT for the lit walker: its gait is clear there (tests/walker.rs).
@@ -173,6 +174,22 @@ fn peer_drives_two_walkers_and_bad_commands_are_counted() {
             ],
             &bad_out,
         ),
+        // A raw field in another frame (rejected), and a dark light the scene lacks
+        // (added, with a note: it leaves the walker as it is).
+        peer(
+            &python,
+            d,
+            "/lit",
+            &[
+                "--magnetic-field",
+                "0,0,0.01",
+                "--frame-id",
+                "odom",
+                "--light",
+                r#"{"source": "uv", "intensity_w_per_m2": 0, "direction": [0, 0, -1]}"#,
+            ],
+            &frame_out,
+        ),
     ];
     std::thread::sleep(Duration::from_millis(500));
     let recording = dir.join("node.mcap");
@@ -190,7 +207,10 @@ fn peer_drives_two_walkers_and_bad_commands_are_counted() {
     let output = node.wait_with_output().unwrap();
     let log = String::from_utf8_lossy(&output.stderr);
     assert!(output.status.success(), "node failed:\n{log}");
-    for (p, what) in peers.into_iter().zip(["lit peer", "dark peer", "bad peer"]) {
+    for (p, what) in peers
+        .into_iter()
+        .zip(["lit peer", "dark peer", "bad peer", "frame peer"])
+    {
         assert!(
             finish(p, what, Duration::from_secs(60)).success(),
             "{what} failed"
@@ -251,15 +271,21 @@ fn peer_drives_two_walkers_and_bad_commands_are_counted() {
         .parse()
         .unwrap();
     eprintln!("/lit rejected {rejected} command(s); node log:\n{log}");
-    assert!(rejected >= 3, "rejected {rejected}; node log:\n{log}");
+    assert!(rejected >= 4, "rejected {rejected}; node log:\n{log}");
     assert_eq!(
         diagnostic(&dark_r, "/dark", "rejected_commands"),
         "0",
         "bad commands went to /lit only"
     );
+    for field in [
+        "intensity_w_per_m2",
+        "MagneticField.header.frame_id = \"odom\"",
+    ] {
+        assert!(log.contains(field), "the warning names {field}:\n{log}");
+    }
     assert!(
-        log.contains("intensity_w_per_m2"),
-        "the warning names the field:\n{log}"
+        log.contains("note: /lit/light: added light source \"uv\" (the robot had: bottom)"),
+        "{log}"
     );
     // The recording holds every command received, with its outcome, read back by
     // mcap-ros2-support and rosbags.
@@ -307,7 +333,8 @@ fn peer_drives_two_walkers_and_bad_commands_are_counted() {
 }
 
 /// A subscriber that joins late gets the current state: body_state published every 5 s
-/// of sim time reaches a peer that joins between two publications.
+/// of sim time reaches a peer that joins between two publications. The node is on the
+/// peer's domain through ROS_DOMAIN_ID alone (no --domain-id).
 #[test]
 fn a_late_subscriber_gets_the_current_state() {
     let python = python_env::python_with(&[CYCLONEDDS]);
@@ -318,14 +345,9 @@ fn a_late_subscriber_gets_the_current_state() {
     let node = Command::new(env!("CARGO_BIN_EXE_gelsim"))
         .arg("node")
         .arg(&scene)
-        .args([
-            "--namespace",
-            "late",
-            "--rate",
-            "1",
-            "--domain-id",
-            &d.to_string(),
-        ])
+        .args(["--namespace", "late", "--rate", "1"])
+        // The domain as ROS 2 nodes take it, from the environment.
+        .env("ROS_DOMAIN_ID", d.to_string())
         .args(["--duration", "4.5", "--body-hz", "0.2", "--no-record"])
         .stderr(Stdio::null())
         .spawn()
