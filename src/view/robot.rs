@@ -8,6 +8,7 @@ use crate::ros::messages::{
     MarkerArray, Pose, PoseStamped,
 };
 use crate::scene::Scene;
+use crate::sim::schedule::Every;
 use rerun::{Arrows3D, Boxes3D, Color, FillMode, LineStrips3D, Mesh3D, Points3D};
 use std::collections::BTreeMap;
 
@@ -16,6 +17,10 @@ pub const FIELD_ARROW_M_PER_T: f64 = 0.2;
 /// Points kept of the drawn trajectory (it is thinned by half when it grows past twice
 /// this).
 const TRAJECTORY_POINTS: usize = 1000;
+/// Sim time between redrawings of the trajectory, s: each logs the whole strip (up to
+/// 2000 points), so at every body frame (10 Hz) it was a quarter of a replayed walker's
+/// .rrd; its end lags the body by at most this (≈ 1 mm at walking speeds).
+const TRAJECTORY_INTERVAL_S: f64 = 1.0;
 
 /// What a topic of a robot carries (its leaf name after the namespace).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -62,6 +67,8 @@ pub struct RobotView {
     lit: BTreeMap<String, f64>,
     centroid_m: Option<[f64; 3]>,
     trajectory: Vec<[f32; 3]>,
+    /// When the trajectory is drawn again.
+    trajectory_due: Every,
     /// Poses per trajectory point.
     stride: usize,
     poses_seen: usize,
@@ -92,6 +99,7 @@ impl RobotView {
             lit: BTreeMap::new(),
             centroid_m: None,
             trajectory: Vec::new(),
+            trajectory_due: Every::period(TRAJECTORY_INTERVAL_S),
             stride: 1,
             poses_seen: 0,
         }
@@ -154,7 +162,7 @@ impl RobotView {
             }
             Leaf::AppliedField => self.field(l, &decode(topic, time_s, data)?),
             Leaf::BodyState => self.body_state(l, &decode(topic, time_s, data)?),
-            Leaf::Markers => self.body(l, &decode(topic, time_s, data)?),
+            Leaf::Markers => self.body(l, time_s, &decode(topic, time_s, data)?),
             Leaf::Light => {
                 let command: LightCommand = decode(topic, time_s, data)?;
                 self.lights.received(command);
@@ -239,8 +247,8 @@ impl RobotView {
     }
 
     /// The body as its markers draw it (one cube per piece, coloured by rest curvature),
-    /// and the trajectory so far.
-    fn body(&mut self, l: &mut Log<'_>, m: &MarkerArray) -> Result<(), ViewError> {
+    /// and, every [`TRAJECTORY_INTERVAL_S`] of sim time `time_s`, the trajectory so far.
+    fn body(&mut self, l: &mut Log<'_>, time_s: f64, m: &MarkerArray) -> Result<(), ViewError> {
         let pieces = &m.markers;
         l.log(
             &self.world("body"),
@@ -257,7 +265,7 @@ impl RobotView {
         )?;
         let mut path = self.trajectory.clone();
         path.extend(self.centroid_m.map(f32x3));
-        if path.len() >= 2 {
+        if path.len() >= 2 && self.trajectory_due.due(time_s) {
             l.log(
                 &self.world("trajectory"),
                 &LineStrips3D::new([path])
