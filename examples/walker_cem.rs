@@ -63,7 +63,10 @@ fn main() {
                 1e3 * it.elite_cost,
                 it.failed,
                 wall.elapsed().as_secs_f64()
-            )
+            );
+            if let Some(why) = &it.first_failure {
+                eprintln!("  the first failed: {why}");
+            }
         });
         let wall_s = wall.elapsed().as_secs_f64();
         let sim_s = result.rollouts as f64 * rollout_s;

@@ -46,6 +46,8 @@ pub struct Iteration {
     pub elite_cost: f64,
     /// Rollouts of this iteration that failed (cost +∞).
     pub failed: usize,
+    /// Why the first of them failed (a divergence, a refused command, a lost server).
+    pub first_failure: Option<String>,
     /// Distribution mean after refitting.
     pub mean: Vec<f64>,
     /// Distribution standard deviation after refitting.
@@ -96,11 +98,15 @@ pub fn optimise<R: Rollouts, P: Problem>(
             })
             .collect();
         let plans: Vec<Plan> = candidates.iter().map(|c| problem.plan(c)).collect();
-        let costs: Vec<f64> = rollouts
-            .rollouts(from, &plans)
+        let results = rollouts.rollouts(from, &plans);
+        let costs: Vec<f64> = results
             .iter()
             .map(|r| r.as_ref().map_or(f64::INFINITY, |o| problem.cost(o)))
             .collect();
+        let first_failure = results
+            .iter()
+            .find_map(|r| r.as_ref().err())
+            .map(ToString::to_string);
         let mut order: Vec<usize> = (0..candidates.len()).collect();
         order.sort_by(|&a, &b| costs[a].total_cmp(&costs[b]));
         let elite = &order[..elites.min(order.len())];
@@ -125,6 +131,7 @@ pub fn optimise<R: Rollouts, P: Problem>(
             best_cost: best.as_ref().map_or(f64::INFINITY, |(_, c)| *c),
             elite_cost: elite.iter().map(|&i| costs[i]).sum::<f64>() / elite.len() as f64,
             failed: costs.iter().filter(|c| c.is_infinite()).count(),
+            first_failure,
             mean: mean.clone(),
             std: std.clone(),
         };
@@ -137,5 +144,79 @@ pub fn optimise<R: Rollouts, P: Problem>(
         cost,
         iterations,
         rollouts: settings.iterations * settings.population,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::plan::rollout::Segment;
+    use crate::sim::lockstep::Advance;
+
+    /// A rollout that fails when its plan runs longer than 0.5 s.
+    #[derive(Debug)]
+    struct TooLong(f64);
+
+    impl std::fmt::Display for TooLong {
+        fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+            write!(f, "{} s is too long", self.0)
+        }
+    }
+
+    impl std::error::Error for TooLong {}
+
+    struct Mock;
+
+    impl Rollouts for Mock {
+        type Snapshot = ();
+        type Error = TooLong;
+
+        fn rollouts(&mut self, _: &(), plans: &[Plan]) -> Vec<Result<Outcome, TooLong>> {
+            plans
+                .iter()
+                .map(|plan| match plan[0].advance {
+                    Advance::Duration(d) if d > 0.5 => Err(TooLong(d)),
+                    _ => Ok(Vec::new()),
+                })
+                .collect()
+        }
+    }
+
+    /// One parameter in [0, 1]: the plan's duration.
+    struct Duration;
+
+    impl Problem for Duration {
+        fn bounds(&self) -> Vec<(f64, f64)> {
+            vec![(0.0, 1.0)]
+        }
+        fn plan(&self, params: &[f64]) -> Plan {
+            vec![Segment {
+                commands: Vec::new(),
+                advance: Advance::Duration(params[0]),
+            }]
+        }
+        fn cost(&self, _: &Outcome) -> f64 {
+            0.0
+        }
+    }
+
+    #[test]
+    fn an_iteration_counts_its_failed_rollouts_and_says_why_the_first_failed() {
+        let settings = CemSettings {
+            population: 16,
+            elites: 4,
+            iterations: 1,
+            initial_std: 0.5,
+            min_std: 0.01,
+            seed: 7,
+        };
+        let result = optimise(&mut Mock, &(), &Duration, &settings, |_| {});
+        let it = &result.iterations[0];
+        // Half the range fails; 16 draws around the middle fail about half the time.
+        assert!(it.failed > 0 && it.failed < 16, "{it:?}");
+        let why = it.first_failure.as_deref().unwrap();
+        assert!(why.ends_with(" s is too long"), "{why}");
+        let d: f64 = why.split(' ').next().unwrap().parse().unwrap();
+        assert!(d > 0.5, "{why}");
     }
 }
