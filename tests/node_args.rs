@@ -78,13 +78,13 @@ fn a_bad_namespace_stops_before_anything_is_recorded() {
             &[
                 "my-walker.yaml",
                 "--namespace",
-                "lab/a__b",
+                "lab/a-b",
                 "--record",
                 "x.mcap",
             ],
         ),
         &dir,
-        &[r#"token "a__b" has a repeated underscore"#],
+        &[r#"token "a-b" has '-'"#],
         &kept,
     );
     std::fs::remove_dir_all(&dir).unwrap();

@@ -49,7 +49,8 @@ impl FromStr for Axis {
 }
 
 /// Check that every axis's values reach the runs: no axis undoes a `--set` change or
-/// another axis, and `duration_s` is not both swept and set by `--duration`. The error
+/// an earlier axis (one inside an earlier axis's key is applied after it, and reaches
+/// every run), and `duration_s` is not both swept and set by `--duration`. The error
 /// names both flags.
 pub fn check_axes(axes: &[Axis], set: &[Override], span: Span) -> Result<(), String> {
     for (i, axis) in axes.iter().enumerate() {
@@ -69,9 +70,11 @@ pub fn check_axes(axes: &[Axis], set: &[Override], span: Span) -> Result<(), Str
                 axis.key
             ));
         }
-        let clash = axes[..i].iter().find(|other| {
-            change.overwrites(&other.changes[0]) || other.changes[0].overwrites(change)
-        });
+        // An earlier axis's key inside this one's would be lost; one inside an earlier
+        // axis's key is applied after it and reaches every run.
+        let clash = axes[..i]
+            .iter()
+            .find(|other| change.overwrites(&other.changes[0]));
         if let Some(other) = clash {
             return Err(format!(
                 "--vary {} and --vary {} change the same key; give one of them",
@@ -219,6 +222,10 @@ mod tests {
         assert_eq!(
             check_axes(&axes(&["field=[{kind: off}]"]), &set, span).unwrap_err(),
             "--vary field undoes --set field.frequency_hz=0.5 in every run; give one of them"
+        );
+        assert_eq!(
+            check_axes(&axes(&["solver=[{}]", "solver.dt_s=[0.001]"]), &[], span),
+            Ok(())
         );
         assert_eq!(
             check_axes(&axes(&["solver.dt_s=[0.001]", "solver=[{}]"]), &[], span).unwrap_err(),

@@ -17,28 +17,42 @@ pub struct LateFile {
 impl LateFile {
     /// Open `path` for writing without touching what it holds; an error names the path.
     pub fn open(path: &Path) -> Result<Self, String> {
-        let existed = path.exists();
-        let file = OpenOptions::new()
-            .write(true)
-            .create(true)
-            .truncate(false)
-            .open(path)
-            .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        let cannot = |e: std::io::Error| format!("cannot write {}: {e}", path.display());
+        // A new file is made only when none is there, so a file that was there (or
+        // appears meanwhile) is never taken for ours and removed.
+        let (file, created) = match OpenOptions::new().write(true).create_new(true).open(path) {
+            Ok(file) => (file, true),
+            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => (
+                OpenOptions::new().write(true).open(path).map_err(cannot)?,
+                false,
+            ),
+            Err(e) => return Err(cannot(e)),
+        };
         Ok(LateFile {
             path: path.to_path_buf(),
             file,
-            created: !existed,
+            created,
             written: false,
         })
     }
 
-    /// Replace the file's contents with `bytes`.
-    pub fn write(mut self, bytes: &[u8]) -> Result<(), String> {
+    /// The file, emptied if it is a regular file (a pipe, a terminal or `/dev/stdout`
+    /// cannot be truncated and needs not be), to be written from the start.
+    pub fn into_emptied(mut self) -> Result<File, String> {
         let failed = |e: std::io::Error| format!("cannot write {}: {e}", self.path.display());
-        self.file.set_len(0).map_err(failed)?;
-        self.file.write_all(bytes).map_err(failed)?;
+        if self.file.metadata().map_err(failed)?.is_file() {
+            self.file.set_len(0).map_err(failed)?;
+        }
         self.written = true;
-        Ok(())
+        self.file.try_clone().map_err(failed)
+    }
+
+    /// Replace the file's contents with `bytes`.
+    pub fn write(self, bytes: &[u8]) -> Result<(), String> {
+        let path = self.path.clone();
+        let mut file = self.into_emptied()?;
+        file.write_all(bytes)
+            .map_err(|e| format!("cannot write {}: {e}", path.display()))
     }
 }
 
@@ -71,6 +85,11 @@ mod tests {
         assert!(!fresh.exists());
         let err = LateFile::open(&dir.join("missing/x.json")).err().unwrap();
         assert!(err.starts_with("cannot write "), "{err}");
+        // Not a regular file: written without truncating (which a device refuses).
+        LateFile::open(Path::new("/dev/null"))
+            .unwrap()
+            .write(b"{}")
+            .unwrap();
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }

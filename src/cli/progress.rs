@@ -140,6 +140,15 @@ impl SharedProgress {
     }
 }
 
+/// Sets its flag when dropped.
+struct StopOnDrop<'a>(&'a AtomicBool);
+
+impl Drop for StopOnDrop<'_> {
+    fn drop(&mut self) {
+        self.0.store(true, Ordering::Relaxed);
+    }
+}
+
 /// How often [`while_reporting`]'s thread reads the runs' progress.
 const REPORT_INTERVAL: Duration = Duration::from_millis(100);
 
@@ -160,9 +169,10 @@ pub fn while_reporting<T>(runs: Vec<Planned>, work: impl FnOnce(&SharedProgress)
                 shared.report();
             }
         });
-        let out = work(&shared);
-        done.store(true, Ordering::Relaxed);
-        out
+        // Set on the way out, a panic of `work` included: the scope waits for the
+        // reporter, which would otherwise loop on.
+        let _stop = StopOnDrop(&done);
+        work(&shared)
     });
     shared
         .display
@@ -202,5 +212,18 @@ mod tests {
             progress.advance(0, 7.0);
             assert_eq!(progress.fraction(), 1.0);
         });
+    }
+
+    #[test]
+    fn a_panic_in_the_work_ends_the_reporter_instead_of_hanging() {
+        let planned = vec![Planned {
+            duration_s: 1.0,
+            cost_per_s: 1.0,
+        }];
+        // Without the stop on unwind the scope would wait for the reporter forever.
+        let result = std::panic::catch_unwind(|| {
+            while_reporting(planned, |_| -> () { panic!("a run panicked") })
+        });
+        assert!(result.is_err());
     }
 }

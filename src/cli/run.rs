@@ -117,9 +117,13 @@ pub fn run(
     }
     let ns = run_namespace(path);
     let rates = Rates::from_state_hz(record_hz);
-    // Every output file is created before anything runs: an unwritable path fails now.
-    let mut trace = trace
-        .map(|(p, interval)| Trace::create(p, interval, &sim.observe()))
+    // Every output file is opened before anything runs, so an unwritable path fails
+    // now, and none is emptied before all are checked.
+    let trace = trace
+        .map(|(p, interval)| {
+            let interval = super::positive_seconds("--trace-interval", interval)?;
+            LateFile::open(p).map(|file| (file, interval))
+        })
         .transpose()?;
     let summary_file = out.map(LateFile::open).transpose()?;
     let (recorder, robot) = match record {
@@ -145,6 +149,10 @@ pub fn run(
         None if sinks.1.is_some() => Some(RobotRecording::new(&mut sinks, &ns, &rates)?),
         None => None,
     };
+    // Every output checked: the trace is emptied and gets its header.
+    let mut trace = trace
+        .map(|(file, interval)| Trace::create(file.into_emptied()?, interval, &sim.observe()))
+        .transpose()?;
     // While recording, SIGINT, SIGTERM or SIGHUP end the run early: the file is finished
     // and the run ends as if its duration were up (exit 0, `interrupted` in the summary).
     let stop = Arc::new(AtomicBool::new(false));

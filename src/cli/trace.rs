@@ -4,7 +4,6 @@ use crate::sim::observation::Observation;
 use crate::sim::schedule::Every;
 use std::fs::File;
 use std::io::{BufWriter, Write};
-use std::path::Path;
 
 const HEADER: &str = "time_s,centroid_x_m,centroid_y_m,centroid_z_m,heading_rad,\
                       leg_span_m,arm_span_m,travelled_m,path_length_m,field_x_t,field_y_t,field_z_t,\
@@ -17,12 +16,10 @@ pub struct Trace {
 }
 
 impl Trace {
-    /// Create `path` and write the header: the columns of [`HEADER`], then each limb's tip
-    /// (`tip_<limb>_x_m`, `_y_m`, `_z_m`) in the order of `first`'s limbs.
-    pub fn create(path: &Path, interval_s: f64, first: &Observation) -> Result<Self, String> {
-        let interval_s = super::positive_seconds("--trace-interval", interval_s)?;
-        let file =
-            File::create(path).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    /// Write the header into `file` (emptied, opened by [`super::output::LateFile`]): the
+    /// columns of [`HEADER`], then each limb's tip (`tip_<limb>_x_m`, `_y_m`, `_z_m`) in
+    /// the order of `first`'s limbs. `interval_s` is checked by the caller.
+    pub fn create(file: File, interval_s: f64, first: &Observation) -> Result<Self, String> {
         let mut out = BufWriter::new(file);
         let mut header = HEADER.to_string();
         for limb in &first.limbs {

@@ -44,7 +44,7 @@ pub struct Iteration {
     pub best_cost: f64,
     /// Mean cost of this iteration's elites.
     pub elite_cost: f64,
-    /// Rollouts of this iteration that failed (cost +∞).
+    /// Rollouts of this iteration that failed (an error; their cost is +∞).
     pub failed: usize,
     /// Why the first of them failed (a divergence, a refused command, a lost server).
     pub first_failure: Option<String>,
@@ -130,7 +130,7 @@ pub fn optimise<R: Rollouts, P: Problem>(
             index,
             best_cost: best.as_ref().map_or(f64::INFINITY, |(_, c)| *c),
             elite_cost: elite.iter().map(|&i| costs[i]).sum::<f64>() / elite.len() as f64,
-            failed: costs.iter().filter(|c| c.is_infinite()).count(),
+            failed: results.iter().filter(|r| r.is_err()).count(),
             first_failure,
             mean: mean.clone(),
             std: std.clone(),

@@ -19,7 +19,7 @@
 
 use super::ending::{ENDING_RECORD, describe};
 use super::read::{RecordedMessage, Recording, robot_scene_name};
-use super::writer::time_ns;
+use super::writer::{CLOCK_JUMP_RECORD, time_ns};
 use super::{outcome_message, topic};
 use crate::ros::cdr::{from_cdr, to_cdr};
 use crate::ros::convert;
@@ -298,6 +298,16 @@ pub fn resim_reporting(
              before gelsim wrote one"
         ),
     }];
+    let jumps: Vec<&BTreeMap<String, String>> = rec.metadata_named(CLOCK_JUMP_RECORD).collect();
+    if let Some(first) = jumps.first() {
+        let at = first.get("log_time_s").map_or("?", String::as_str);
+        notes.push(format!(
+            "the clock jumped {} time(s) (lockstep reset or restore), first at log time {at} \
+             s; the IPC calls that did it are not recorded, so the re-simulation cannot \
+             follow past it",
+            jumps.len()
+        ));
+    }
     if let Some(why) = &rec.truncated {
         notes.push(format!(
             "the file is truncated ({why}): re-simulating what was recorded"

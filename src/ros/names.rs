@@ -20,19 +20,19 @@ pub fn domain_id(text: &str) -> Result<u16, String> {
 }
 
 /// Check a robot namespace (`/walker1`, `/lab/walker1`; slashes at either end are
-/// ignored) against the ROS 2 rules for name tokens
-/// (design.ros2.org/articles/topic_and_service_names.html): every token between slashes
-/// is non-empty, of ASCII letters, digits and single underscores, does not start with a
-/// digit and does not end with an underscore; and there is at least one token (the
-/// robot's topics and `<ns>/base_link` frame need one). The error names the namespace,
-/// the token and the rule broken.
+/// ignored) against the rules ROS 2 itself enforces (rmw's `rmw_validate_namespace`):
+/// every token between slashes is non-empty, of ASCII letters, digits and underscores,
+/// and does not start with a digit; and there is at least one token (the robot's topics
+/// and `<ns>/base_link` frame need one). (The design article's stricter advice, no
+/// repeated or trailing underscore, is not enforced by ROS 2, so not here either.) The
+/// error names the namespace, the token and the rule broken.
 pub fn check_namespace(ns: &str) -> Result<(), String> {
     let trimmed = ns.trim_matches('/');
     let broken = |token: &str, rule: &str| {
         Err(format!(
             "namespace {ns:?} is not a valid ROS 2 name: {token}{rule} (a namespace is \
-             tokens between slashes, each of ASCII letters, digits and single \
-             underscores, not starting with a digit nor ending with an underscore)"
+             tokens between slashes, each of ASCII letters, digits and underscores, \
+             not starting with a digit)"
         ))
     };
     if trimmed.is_empty() {
@@ -51,12 +51,6 @@ pub fn check_namespace(ns: &str) -> Result<(), String> {
         }
         if token.starts_with(|c: char| c.is_ascii_digit()) {
             return broken(&quoted, "starts with a digit");
-        }
-        if token.contains("__") {
-            return broken(&quoted, "has a repeated underscore");
-        }
-        if token.ends_with('_') {
-            return broken(&quoted, "ends with an underscore");
         }
     }
     Ok(())
@@ -77,6 +71,10 @@ mod tests {
             "/lab/walker_1",
             "_hidden",
             "Foo/BAR",
+            // Accepted by rmw, as they were by the node before these checks.
+            "/robot__1",
+            "/walker_",
+            "/_",
         ] {
             assert_eq!(check_namespace(good), Ok(()), "{good}");
         }
@@ -86,9 +84,6 @@ mod tests {
             ("/123", r#"token "123" starts with a digit"#),
             ("/foo bar", r#"token "foo bar" has ' '"#),
             ("/foo//bar", "it has an empty token (`//`)"),
-            ("/foo_/bar", r#"token "foo_" ends with an underscore"#),
-            ("/a__b", r#"token "a__b" has a repeated underscore"#),
-            ("/_", r#"token "_" ends with an underscore"#),
             ("/~", r#"token "~" has '~'"#),
             ("/", "it has no token; give one such as walker1"),
             ("", "it has no token"),

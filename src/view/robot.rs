@@ -263,9 +263,10 @@ impl RobotView {
             .with_colors(pieces.iter().map(|k| color(&k.color)))
             .with_fill_mode(FillMode::Solid),
         )?;
-        let mut path = self.trajectory.clone();
-        path.extend(self.centroid_m.map(f32x3));
-        if path.len() >= 2 && self.trajectory_due.due(time_s) {
+        let points = self.trajectory.len() + usize::from(self.centroid_m.is_some());
+        if points >= 2 && self.trajectory_due.due(time_s) {
+            let mut path = self.trajectory.clone();
+            path.extend(self.centroid_m.map(f32x3));
             l.log(
                 &self.world("trajectory"),
                 &LineStrips3D::new([path])
