@@ -142,3 +142,39 @@ fn a_diverged_recorded_run_fails_naming_step_and_quantity_and_keeps_a_clean_file
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// A paced node whose robot diverges stops with the divergence, naming the robot, and
+/// its recording is finished saying `diverged` (as a `gelsim run` recording does).
+#[test]
+fn a_diverged_node_finishes_its_recording_saying_so() {
+    let dir = scratch("node");
+    let scene = dir.join("overflow.yaml");
+    std::fs::write(&scene, overflowing_walker()).unwrap();
+    let file = dir.join("node.mcap");
+    // Domains 230–232: apart from the other tests' (tests/record.rs takes 220–229).
+    let domain = 230 + std::process::id() % 3;
+    let out = Command::new(env!("CARGO_BIN_EXE_gelsim"))
+        .arg("node")
+        .arg(&scene)
+        .args(["--rate", "max", "--duration", "1", "--domain-id"])
+        .arg(domain.to_string())
+        .arg("--record")
+        .arg(&file)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("error: robot /overflow: diverged at step 1"),
+        "{stderr}"
+    );
+    let rec = Recording::read(&file).unwrap();
+    assert_eq!(rec.truncated, None);
+    let end = rec.metadata_named("gelsim_end").next().expect("gelsim_end");
+    assert_eq!(end["outcome"], "diverged", "{end:?}");
+    assert!(
+        end["error"].starts_with("robot /overflow: diverged at step 1"),
+        "{end:?}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -198,8 +198,17 @@ impl Viewer {
         self.robots[robot].message(&mut l, (topic, leaf), time_s, data)
     }
 
-    /// Flush everything to the sink and say what was logged.
+    /// Draw each trajectory to its end (it is redrawn only once per sim second on the
+    /// way), flush everything to the sink and say what was logged.
     pub fn finish(mut self) -> Result<ViewSummary, ViewError> {
+        let mut l = Log {
+            stream: &self.stream,
+            entities: &mut self.entities,
+        };
+        l.at(self.summary.end_s);
+        for robot in &self.robots {
+            robot.draw_trajectory(&mut l)?;
+        }
         self.stream.flush_blocking()?;
         self.summary.entities = std::mem::take(&mut self.entities).into_iter().collect();
         Ok(self.summary)

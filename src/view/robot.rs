@@ -265,16 +265,24 @@ impl RobotView {
         )?;
         let points = self.trajectory.len() + usize::from(self.centroid_m.is_some());
         if points >= 2 && self.trajectory_due.due(time_s) {
-            let mut path = self.trajectory.clone();
-            path.extend(self.centroid_m.map(f32x3));
-            l.log(
-                &self.world("trajectory"),
-                &LineStrips3D::new([path])
-                    .with_radii([0.0001])
-                    .with_colors([Color::from_rgb(230, 230, 230)]),
-            )?;
+            self.draw_trajectory(l)?;
         }
         Ok(())
+    }
+
+    /// The trajectory so far, to the centroid last seen (at the log's current time).
+    pub(super) fn draw_trajectory(&self, l: &mut Log<'_>) -> Result<(), ViewError> {
+        let mut path = self.trajectory.clone();
+        path.extend(self.centroid_m.map(f32x3));
+        if path.len() < 2 {
+            return Ok(());
+        }
+        l.log(
+            &self.world("trajectory"),
+            &LineStrips3D::new([path])
+                .with_radii([0.0001])
+                .with_colors([Color::from_rgb(230, 230, 230)]),
+        )
     }
 
     /// A light source switched or changed: its arrow onto the body and its intensity (a

@@ -22,9 +22,9 @@ use crate::ipc::{Endpoint, ServiceNames};
 use crate::record::{self, Ending, Recorder, RobotRecording};
 use crate::ros::names;
 use crate::scene::Scene;
-use crate::sim::Simulation;
 use crate::sim::lockstep::LocalSim;
 use crate::sim::submodels::Drive;
+use crate::sim::{SimError, Simulation};
 use ipc_calls::{Paced, Stepped};
 use outputs::Outputs;
 use recording::{Recording, recording_stem};
@@ -291,7 +291,12 @@ pub fn run(config: &NodeConfig) -> Result<(), Box<dyn Error>> {
                     .iter()
                     .map(|r| r.sim.simulation().time_s())
                     .fold(0.0, f64::max);
-                rec.finish(Ending::Failed(&e.to_string()), at_s)?;
+                let text = e.to_string();
+                let ending = match e.downcast_ref::<RobotDiverged>() {
+                    Some(_) => Ending::Diverged(&text),
+                    None => Ending::Failed(&text),
+                };
+                rec.finish(ending, at_s)?;
             }
             return Err(e);
         }
@@ -346,6 +351,14 @@ impl Progress {
     }
 }
 
+/// A robot of a paced node diverged (the node stops; its recording ends `diverged`).
+#[derive(Debug, thiserror::Error)]
+#[error("robot {namespace}: {source}")]
+struct RobotDiverged {
+    namespace: String,
+    source: SimError,
+}
+
 /// The paced loop: advance on the wall clock (or as fast as possible), answering IPC
 /// requests (snapshot only) every tick; returns the sim time reached, s.
 fn run_paced(
@@ -388,8 +401,10 @@ fn run_paced(
             let sim = r.sim.simulation_mut();
             while sim.time_s() + 0.5 * sim.dt_s() <= t {
                 // A diverged robot stops the node.
-                sim.step()
-                    .map_err(|e| format!("robot {}: {e}", r.io.namespace))?;
+                sim.step().map_err(|source| RobotDiverged {
+                    namespace: r.io.namespace.clone(),
+                    source,
+                })?;
             }
         }
         if let Pacing::RealTime(factor) = config.pacing {
