@@ -21,7 +21,7 @@ use gelsim::sim::{SimError, Simulation};
 use serde::Serialize;
 use serde::de::DeserializeOwned;
 use serde_norway::Value;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::Command;
 
 /// The shipped lit walker with an overflowing modulus: walkers have arms, so no message
@@ -40,6 +40,22 @@ fn overflowing_walker() -> String {
 
 fn scratch(name: &str) -> PathBuf {
     process::scratch("guard", name)
+}
+
+/// `gelsim COMMAND <dir>/overflow.yaml ARGS…` on the overflowing walker: it must exit
+/// with 2; its stderr.
+fn fails_on_the_overflowing_walker(dir: &Path, command: &str, args: &[&str]) -> String {
+    let scene = dir.join("overflow.yaml");
+    std::fs::write(&scene, overflowing_walker()).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_gelsim"))
+        .arg(command)
+        .arg(&scene)
+        .args(args)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    stderr
 }
 
 #[test]
@@ -82,21 +98,21 @@ fn decoded_floats<M: DeserializeOwned + Serialize>(data: &[u8]) -> Vec<f64> {
 #[test]
 fn a_diverged_recorded_run_fails_naming_step_and_quantity_and_keeps_a_clean_file() {
     let dir = scratch("run");
-    let scene = dir.join("overflow.yaml");
-    std::fs::write(&scene, overflowing_walker()).unwrap();
     let file = dir.join("overflow.mcap");
     let summary = dir.join("summary.json");
-    let out = Command::new(env!("CARGO_BIN_EXE_gelsim"))
-        .arg("run")
-        .arg(&scene)
-        .args(["--duration", "1", "--record"])
-        .arg(&file)
-        .arg("--out")
-        .arg(&summary)
-        .output()
-        .unwrap();
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    let (file_arg, summary_arg) = (file.to_str().unwrap(), summary.to_str().unwrap());
+    let stderr = fails_on_the_overflowing_walker(
+        &dir,
+        "run",
+        &[
+            "--duration",
+            "1",
+            "--record",
+            file_arg,
+            "--out",
+            summary_arg,
+        ],
+    );
     assert!(
         stderr.contains("error: diverged at step 1 (t = 0.004 s): the Newton residual"),
         "{stderr}"
@@ -148,22 +164,23 @@ fn a_diverged_recorded_run_fails_naming_step_and_quantity_and_keeps_a_clean_file
 #[test]
 fn a_diverged_node_finishes_its_recording_saying_so() {
     let dir = scratch("node");
-    let scene = dir.join("overflow.yaml");
-    std::fs::write(&scene, overflowing_walker()).unwrap();
     let file = dir.join("node.mcap");
     // Domains 230–232: apart from the other tests' (tests/record.rs takes 220–229).
-    let domain = 230 + std::process::id() % 3;
-    let out = Command::new(env!("CARGO_BIN_EXE_gelsim"))
-        .arg("node")
-        .arg(&scene)
-        .args(["--rate", "max", "--duration", "1", "--domain-id"])
-        .arg(domain.to_string())
-        .arg("--record")
-        .arg(&file)
-        .output()
-        .unwrap();
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    let domain = (230 + std::process::id() % 3).to_string();
+    let stderr = fails_on_the_overflowing_walker(
+        &dir,
+        "node",
+        &[
+            "--rate",
+            "max",
+            "--duration",
+            "1",
+            "--domain-id",
+            &domain,
+            "--record",
+            file.to_str().unwrap(),
+        ],
+    );
     assert!(
         stderr.contains("error: robot /overflow: diverged at step 1"),
         "{stderr}"

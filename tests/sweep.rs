@@ -279,7 +279,8 @@ fn a_window_between_steps_is_timed_from_its_first_sample() {
     let vz = cantilever_measured_from("0.0493", &dir)("mean_vz_m_per_s");
     let rows = cantilever_trace("0.001", &dir);
     let (before, last) = (rows[rows.len() - 2], rows[rows.len() - 1]);
-    // The two rows are the last two steps (the clock's sums of 49 and 50 steps).
+    // The two rows are the last two steps: the clock's sums of 49 and 50 steps of 1 ms
+    // differ from 0.049 and 0.05 s by a few ulps (1e-17 s), far inside 1e-12.
     assert!((last[0] - 0.05).abs() < 1e-12 && (before[0] - 0.049).abs() < 1e-12);
     let expected = (last[3] - before[3]) / (last[0] - before[0]);
     // The same states at the same times (the trace writes round-trip digits), the same
