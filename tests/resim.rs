@@ -11,7 +11,9 @@ use process::{gelsim, text};
 
 use gelsim::record::read::Recording;
 use gelsim::record::resim::resim;
-use gelsim::record::{Ending, Rates, Recorder, RobotRecording};
+use gelsim::record::{
+    Ending, InputIndices, Rates, Recorder, RobotRecording, outcome_message, topic,
+};
 use gelsim::ros::cdr::from_cdr;
 use gelsim::ros::convert;
 use gelsim::ros::messages::{
@@ -134,6 +136,7 @@ fn record_commanded(file: &Path, scene: &Scene, steps: usize, commands: &[(usize
     )
     .unwrap();
     let mut robot = RobotRecording::new(&mut rec, ns, &rates).unwrap();
+    let mut indices = InputIndices::default();
     for step in 0..=steps {
         robot.observe(&mut rec, &sim, 1.0).unwrap();
         if step == steps {
@@ -144,7 +147,7 @@ fn record_commanded(file: &Path, scene: &Scene, steps: usize, commands: &[(usize
         for (_, cmd) in commands.iter().filter(|(at, _)| *at == step) {
             let (leaf, command) = match cmd {
                 Cmd::Light(m) => {
-                    robot.command_input(&mut rec, t, "light", m).unwrap();
+                    rec.write(&topic(ns, "light"), t, m).unwrap();
                     (
                         "light",
                         convert::light_command(m, WORLD_FRAME, sim.light_direction(&m.source))
@@ -152,16 +155,14 @@ fn record_commanded(file: &Path, scene: &Scene, steps: usize, commands: &[(usize
                     )
                 }
                 Cmd::Field(m) => {
-                    robot.command_input(&mut rec, t, "field", m).unwrap();
+                    rec.write(&topic(ns, "field"), t, m).unwrap();
                     (
                         "field",
                         convert::field_command(m, WORLD_FRAME).map_err(|e| e.to_string()),
                     )
                 }
                 Cmd::Magnetic(m) => {
-                    robot
-                        .command_input(&mut rec, t, "magnetic_field", m)
-                        .unwrap();
+                    rec.write(&topic(ns, "magnetic_field"), t, m).unwrap();
                     (
                         "magnetic_field",
                         convert::magnetic_field_command(m, WORLD_FRAME).map_err(|e| e.to_string()),
@@ -172,8 +173,9 @@ fn record_commanded(file: &Path, scene: &Scene, steps: usize, commands: &[(usize
         }
         for (leaf, command) in taken {
             let outcome = command.and_then(|c| sim.apply(c).map_err(|e| e.to_string()));
-            robot
-                .command_outcome(&mut rec, t, leaf, true, &outcome)
+            let index = indices.next(leaf, true);
+            let message = outcome_message(ns, t, &topic(ns, leaf), &index, &outcome);
+            rec.write(&topic(ns, "command_outcomes"), t, &message)
                 .unwrap();
         }
         sim.step().unwrap();

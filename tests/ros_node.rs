@@ -1,6 +1,6 @@
 //! `gelsim node` against an independent DDS peer (PyPI `cyclonedds`, tests/ros_peer/):
 //! two walkers in two namespaces driven by field commands from the peer, bad commands
-//! rejected and counted, every output topic received.
+//! rejected, counted and their outcomes published, every output topic received.
 #[path = "common/process.rs"]
 mod process;
 #[path = "common/python_env.rs"]
@@ -103,6 +103,32 @@ fn reported_field(result: &Value, ns: &str) -> f64 {
         .map(|k| last[k].as_f64().unwrap().powi(2))
         .sum::<f64>()
         .sqrt()
+}
+
+/// The command outcomes a peer received live on `<ns>/command_outcomes`: (level, input
+/// topic, message, input_index) per status, in the order received.
+fn live_outcomes(result: &Value, ns: &str) -> Vec<(u64, String, String, String)> {
+    let samples = result["topics"][format!("rt/{ns}/command_outcomes")]["samples"]
+        .as_array()
+        .unwrap();
+    samples
+        .iter()
+        .flat_map(|s| s["data"]["status"].as_array().unwrap())
+        .map(|st| {
+            let index = st["values"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .find(|kv| kv["key"] == "input_index")
+                .map_or("(missing)", |kv| kv["value"].as_str().unwrap());
+            (
+                st["level"].as_u64().unwrap(),
+                st["name"].as_str().unwrap().to_string(),
+                st["message"].as_str().unwrap().to_string(),
+                index.to_string(),
+            )
+        })
+        .collect()
 }
 
 /// The last diagnostics value `key` for robot `ns`.
@@ -320,6 +346,34 @@ fn peer_drives_two_walkers_and_bad_commands_are_counted() {
         .filter(|o| o["level"] == 0 && o["input"].as_str().unwrap().ends_with("/field"))
         .count();
     assert!(accepted_fields >= 2, "{outcomes:?}");
+    // The outcomes also went out live on /lit/command_outcomes. A peer's reader matches
+    // the node's writer some time after the node took the peer's first commands (the
+    // peer re-sends each for at least 200 ms after its writer matched), and a volatile
+    // topic keeps nothing for a reader that was not there yet, so what a peer saw live
+    // is the end of what the node recorded for /lit, in the same order and with the same content.
+    let recorded: Vec<(u64, String, String, String)> = outcomes
+        .iter()
+        .filter(|o| o["input"].as_str().unwrap().starts_with("/lit/"))
+        .map(|o| {
+            (
+                o["level"].as_u64().unwrap(),
+                o["input"].as_str().unwrap().to_string(),
+                o["message"].as_str().unwrap().to_string(),
+                o["values"]["input_index"].as_str().unwrap().to_string(),
+            )
+        })
+        .collect();
+    let live = live_outcomes(&bad_r, "lit");
+    assert!(
+        recorded.ends_with(&live),
+        "live {live:#?}\nis not the end of the recorded {recorded:#?}"
+    );
+    assert!(
+        live.iter().any(|(level, input, message, _)| *level == 2
+            && input == "/lit/light"
+            && message.contains("intensity_w_per_m2")),
+        "the NaN light's rejection, live: {live:#?}"
+    );
     assert!(m["counts"]["/lit/field"].as_u64().unwrap() >= 1);
     assert!(m["counts"]["/dark/field"].as_u64().unwrap() >= 1);
     assert!(m["counts"]["/lit/light"].as_u64().unwrap() >= 1);

@@ -37,7 +37,7 @@ use crate::ros::convert;
 use crate::ros::diagnostics::CommandTally;
 use crate::ros::markers::body_markers;
 use crate::ros::messages::{
-    DiagnosticArray, DiagnosticStatus, KeyValue, RosMessage, TFMessage, TransformStamped,
+    DiagnosticArray, DiagnosticStatus, KeyValue, TFMessage, TransformStamped,
 };
 use crate::ros::node::WORLD_FRAME;
 use crate::scene::{Scene, SceneSource};
@@ -162,7 +162,8 @@ pub fn run_metadata(
     ])
 }
 
-/// The record of one robot's run: which topics are due when, and what goes on them.
+/// The record of one robot's scripted run (`gelsim run`): which topics are due when, and
+/// what goes on them. (`gelsim node` records what it publishes and the commands it takes.)
 #[derive(Debug, Clone)]
 pub struct RobotRecording {
     ns: String,
@@ -171,9 +172,6 @@ pub struct RobotRecording {
     state: Every,
     body: Every,
     diagnostics: Every,
-    tally: CommandTally,
-    /// Outcomes recorded per input leaf.
-    outcomes: BTreeMap<String, u64>,
 }
 
 #[derive(Debug, Clone)]
@@ -183,7 +181,6 @@ struct RobotTopics {
     body_state: String,
     markers: String,
     applied_field: String,
-    command_outcomes: String,
 }
 
 impl RobotRecording {
@@ -199,13 +196,10 @@ impl RobotRecording {
                 body_state: topic(ns, "body_state"),
                 markers: topic(ns, "markers"),
                 applied_field: topic(ns, "applied_field"),
-                command_outcomes: topic(ns, "command_outcomes"),
             },
             state: Every::new(rates.state_hz),
             body: Every::new(rates.body_hz),
             diagnostics: Every::new(rates.diagnostics_hz),
-            tally: CommandTally::default(),
-            outcomes: BTreeMap::new(),
         })
     }
 
@@ -272,7 +266,8 @@ impl RobotRecording {
                 t,
                 &DiagnosticArray {
                     header: convert::header(t, ""),
-                    status: vec![self.tally.status(&self.ns, sim, wall_s)],
+                    // A scripted run takes no commands: its totals are 0.
+                    status: vec![CommandTally::default().status(&self.ns, sim, wall_s)],
                 },
             )?;
         }
@@ -288,60 +283,23 @@ impl RobotRecording {
     pub fn transform(&self, sim: &Simulation) -> TransformStamped {
         convert::base_transform(&sim.observe(), WORLD_FRAME, &self.ns)
     }
+}
 
-    /// Record a received command `msg` on its input topic `<ns>/<leaf>` at the sim's
-    /// time, and its outcome (accepted, or rejected with the reason) on
-    /// `<ns>/command_outcomes`.
-    pub fn command<M: RosMessage>(
-        &mut self,
-        rec: &mut impl MessageSink,
-        time_s: f64,
-        leaf: &str,
-        msg: &M,
-        outcome: &Result<(), String>,
-    ) -> Result<(), RecordError> {
-        self.command_input(rec, time_s, leaf, msg)?;
-        self.command_outcome(rec, time_s, leaf, true, outcome)
-    }
+/// The `input_index` of each command taken, per input leaf: its index among the messages
+/// recorded on its input topic, or `none` for a sample that did not even deserialise
+/// (nothing was recorded on the input topic for it).
+#[derive(Debug, Clone, Default)]
+pub struct InputIndices(BTreeMap<String, u64>);
 
-    /// Record a received command `msg` on its input topic `<ns>/<leaf>`.
-    pub fn command_input<M: RosMessage>(
-        &mut self,
-        rec: &mut impl MessageSink,
-        time_s: f64,
-        leaf: &str,
-        msg: &M,
-    ) -> Result<(), RecordError> {
-        rec.write(&topic(&self.ns, leaf), time_s, msg)
-    }
-
-    /// Record the outcome of the next command of `<ns>/<leaf>` (in the order the inputs
-    /// were recorded; `had_input` false for a sample that did not even deserialise, so
-    /// nothing was recorded on the input topic) on `<ns>/command_outcomes`: level OK or
-    /// ERROR, name = the input topic, message = `accepted` or the reason, value
-    /// `input_index` = the input's index on its topic (or `none`).
-    pub fn command_outcome(
-        &mut self,
-        rec: &mut impl MessageSink,
-        time_s: f64,
-        leaf: &str,
-        had_input: bool,
-        outcome: &Result<(), String>,
-    ) -> Result<(), RecordError> {
-        let input = topic(&self.ns, leaf);
-        let index = if had_input {
-            let n = self.outcomes.entry(leaf.to_string()).or_insert(0);
-            *n += 1;
-            (*n - 1).to_string()
-        } else {
-            "none".to_string()
-        };
-        self.tally.count(leaf, outcome);
-        rec.write(
-            &self.topics.command_outcomes,
-            time_s,
-            &outcome_message(&self.ns, time_s, &input, &index, outcome),
-        )
+impl InputIndices {
+    /// The index of the next command taken from `<ns>/<leaf>`.
+    pub fn next(&mut self, leaf: &str, had_input: bool) -> String {
+        if !had_input {
+            return "none".to_string();
+        }
+        let n = self.0.entry(leaf.to_string()).or_insert(0);
+        *n += 1;
+        (*n - 1).to_string()
     }
 }
 

@@ -11,7 +11,8 @@ on rt/<ns>/field (gelsim_msgs/FieldCommand), rt/<ns>/light (gelsim_msgs/LightCom
 and rt/<ns>/magnetic_field (sensor_msgs/MagneticField), every 100 ms until a reader has
 been matched for 200 ms or `--publish-for` seconds (default 1) have passed, and for S
 seconds records every sample of rt/<ns>/pose, rt/<ns>/leg_span, rt/<ns>/body_state,
-rt/tf, rt/clock and rt/diagnostics (reliable, volatile, keep-all) into the JSON file.
+rt/<ns>/markers, rt/<ns>/command_outcomes, rt/tf, rt/clock and rt/diagnostics (reliable,
+volatile, keep-all) into the JSON file.
 
 JSON arguments (Python's json, so NaN / Infinity / -Infinity literals are allowed, for
 robustness tests): objects keyed by the .msg field names; a Vector3/Point may be given as
@@ -280,6 +281,7 @@ def subscriptions(ns: str):
         (topic_name(ns, "leg_span"), t.LegSpan),
         (topic_name(ns, "body_state"), t.BodyState),
         (topic_name(ns, "markers"), t.MarkerArray),
+        (topic_name(ns, "command_outcomes"), t.DiagnosticArray),
         ("rt/tf", t.TFMessage),
         ("rt/clock", t.Clock),
         ("rt/diagnostics", t.DiagnosticArray),

@@ -42,8 +42,13 @@ impl Stepped<'_> {
 impl Served for Stepped<'_> {
     fn step(&mut self, commands: &[Command], advance: Advance) -> Result<Observation, ServeError> {
         let Robot { sim, io } = &mut *self.robot;
-        io.take_commands(sim.simulation_mut(), self.rec);
+        let taken = io.take_commands(sim.simulation_mut(), self.rec);
         let (outputs, rec, fatal) = (&mut *self.outputs, &mut *self.rec, &mut *self.fatal);
+        if let Err(e) = taken
+            && fatal.is_none()
+        {
+            *fatal = Some(e.into());
+        }
         let result = sim.step_with(commands, advance, |s| {
             if fatal.is_none()
                 && let Err(e) = outputs.publish_due(s.time_s(), &mut [(s, &mut *io)], rec)

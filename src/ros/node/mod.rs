@@ -19,7 +19,7 @@ mod recording;
 mod robot;
 
 use crate::ipc::{Endpoint, ServiceNames};
-use crate::record::{self, Ending, Recorder, RobotRecording};
+use crate::record::{self, Ending, Recorder};
 use crate::ros::names;
 use crate::scene::Scene;
 use crate::sim::lockstep::LocalSim;
@@ -249,7 +249,7 @@ pub fn run(config: &NodeConfig) -> Result<(), Box<dyn Error>> {
                 "gelsim",
                 record::run_metadata(scene, None, r.sim.simulation(), ns, &rates),
             )?;
-            r.io.recording = Some(RobotRecording::new(rec, ns, &rates)?);
+            record::declare_robot_topics(rec, ns)?;
         }
         // Everything so far on disk: a full disk fails here, before the simulation.
         rec.flush()?;
@@ -390,7 +390,7 @@ fn run_paced(
             return Ok(t);
         }
         for r in robots.iter_mut() {
-            r.io.take_commands(r.sim.simulation_mut(), rec);
+            r.io.take_commands(r.sim.simulation_mut(), rec)?;
         }
         for (robot, endpoint) in robots.iter_mut().zip(endpoints.iter_mut()) {
             let pacing = config.pacing;

@@ -2,13 +2,13 @@
 
 use super::WORLD_FRAME;
 use super::recording::Recording;
-use crate::record::{self, RobotRecording};
+use crate::record::{self, InputIndices, outcome_message};
 use crate::ros::convert;
 use crate::ros::diagnostics::CommandTally;
 use crate::ros::markers::body_markers;
 use crate::ros::messages::{
-    BodyState, DiagnosticStatus, FieldCommand, LegSpan, LightCommand, MagneticField, MarkerArray,
-    PoseStamped, RosMessage,
+    BodyState, DiagnosticArray, DiagnosticStatus, FieldCommand, LegSpan, LightCommand,
+    MagneticField, MarkerArray, PoseStamped, RosMessage,
 };
 use crate::scene::Command;
 use crate::sim::Simulation;
@@ -86,20 +86,22 @@ impl Robot {
     }
 }
 
-/// One robot's topics, command statistics and recording bookkeeping (everything but the
-/// simulation, so that it can publish while the simulation steps).
+/// One robot's topics and command statistics (everything but the simulation, so that it
+/// can publish while the simulation steps).
 pub(super) struct RobotIo {
     pub(super) namespace: String,
     pub(super) pose: Publisher<PoseStamped>,
     pub(super) leg_span: Publisher<LegSpan>,
     pub(super) body_state: Publisher<BodyState>,
     pub(super) markers: Publisher<MarkerArray>,
+    /// `<ns>/command_outcomes`: one message per command taken from the input topics.
+    pub(super) command_outcomes: Publisher<DiagnosticArray>,
     pub(super) light: Subscription<LightCommand>,
     pub(super) field: Subscription<FieldCommand>,
     pub(super) magnetic_field: Subscription<MagneticField>,
     pub(super) commands: CommandTally,
-    /// Command bookkeeping of the recording, when recording.
-    pub(super) recording: Option<RobotRecording>,
+    /// The `input_index` of the next command per input leaf.
+    input_indices: InputIndices,
 }
 
 impl RobotIo {
@@ -108,6 +110,10 @@ impl RobotIo {
             .reliability_reliable(WhenFull::DEFAULT)
             .durability(Durability::TransientLocal)
             .history(History::KeepLast { depth: 1 });
+        let events = QosProfile::publisher_default()
+            .reliability_reliable(WhenFull::DEFAULT)
+            .durability(Durability::Volatile)
+            .history(History::KeepLast { depth: 10 });
         let topic = |leaf: &str| format!("{namespace}/{leaf}");
         Ok(RobotIo {
             namespace: namespace.to_string(),
@@ -115,11 +121,12 @@ impl RobotIo {
             leg_span: publisher(node, &topic("leg_span"), state.clone())?,
             body_state: publisher(node, &topic("body_state"), state.clone())?,
             markers: publisher(node, &topic("markers"), state)?,
+            command_outcomes: publisher(node, &topic("command_outcomes"), events)?,
             light: subscription(node, &topic("light"))?,
             field: subscription(node, &topic("field"))?,
             magnetic_field: subscription(node, &topic("magnetic_field"))?,
             commands: CommandTally::default(),
-            recording: None,
+            input_indices: InputIndices::default(),
         })
     }
 
@@ -128,68 +135,54 @@ impl RobotIo {
         convert::base_link_frame(&self.namespace)
     }
 
-    /// Apply to `sim` every command that has arrived; count and report the rejected ones
-    /// (and record each with its outcome).
-    pub(super) fn take_commands(&mut self, sim: &mut Simulation, rec: &mut Recording) {
+    /// Apply to `sim` every command that has arrived; count and report the rejected ones,
+    /// and publish (and record) each one's outcome on `<ns>/command_outcomes`. A failed
+    /// publish names the topic.
+    pub(super) fn take_commands(
+        &mut self,
+        sim: &mut Simulation,
+        rec: &mut Recording,
+    ) -> Result<(), String> {
         let t = sim.time_s();
-        let mut outcomes = Vec::new();
+        let ns = self.namespace.as_str();
+        let mut taken = Vec::new();
         {
             let sim: &Simulation = sim;
-            let recording = &mut self.recording;
-            take(
-                &self.light,
-                "light",
-                t,
+            let mut inputs = Inputs {
+                ns,
+                time_s: t,
                 rec,
-                recording,
-                &mut outcomes,
-                |m| {
-                    convert::light_command(m, WORLD_FRAME, sim.light_direction(&m.source))
-                        .map_err(|e| e.to_string())
-                },
-            );
-            take(
-                &self.field,
-                "field",
-                t,
-                rec,
-                recording,
-                &mut outcomes,
-                |m| convert::field_command(m, WORLD_FRAME).map_err(|e| e.to_string()),
-            );
-            take(
-                &self.magnetic_field,
-                "magnetic_field",
-                t,
-                rec,
-                recording,
-                &mut outcomes,
-                |m| convert::magnetic_field_command(m, WORLD_FRAME).map_err(|e| e.to_string()),
-            );
+                taken: &mut taken,
+            };
+            inputs.take(&self.light, "light", |m| {
+                convert::light_command(m, WORLD_FRAME, sim.light_direction(&m.source))
+                    .map_err(|e| e.to_string())
+            });
+            inputs.take(&self.field, "field", |m| {
+                convert::field_command(m, WORLD_FRAME).map_err(|e| e.to_string())
+            });
+            inputs.take(&self.magnetic_field, "magnetic_field", |m| {
+                convert::magnetic_field_command(m, WORLD_FRAME).map_err(|e| e.to_string())
+            });
         }
-        for (topic, had_input, outcome) in outcomes {
-            let added = outcome.as_ref().ok().and_then(|c| new_light_source(sim, c));
-            let result = outcome.and_then(|command| sim.apply(command).map_err(|e| e.to_string()));
+        for (leaf, had_input, command) in taken {
+            let added = command.as_ref().ok().and_then(|c| new_light_source(sim, c));
+            let result = command.and_then(|command| sim.apply(command).map_err(|e| e.to_string()));
             if let (Ok(()), Some((name, had))) = (&result, added) {
                 // Documented, but a misspelt source name does it too: say so.
-                eprintln!(
-                    "note: {}/{topic}: added light source {name:?} (the robot had: {had})",
-                    self.namespace
-                );
+                eprintln!("note: {ns}/{leaf}: added light source {name:?} (the robot had: {had})");
             }
-            if let Some(r) = self.recording.as_mut() {
-                rec.with(t, |rec| {
-                    r.command_outcome(rec, t, topic, had_input, &result)
-                });
-            }
-            self.commands.count(topic, &result);
+            self.commands.count(leaf, &result);
             if let Err(reason) = &result {
-                eprintln!(
-                    "warning: {}/{topic}: command rejected: {reason}",
-                    self.namespace
-                );
+                eprintln!("warning: {ns}/{leaf}: command rejected: {reason}");
             }
+            let index = self.input_indices.next(leaf, had_input);
+            let input = record::topic(ns, leaf);
+            let message = outcome_message(ns, t, &input, &index, &result);
+            let outcomes = record::topic(ns, "command_outcomes");
+            send(rec, &self.command_outcomes, &outcomes, t, message)?;
         }
+        Ok(())
     }
 
     /// Count the commands of an IPC `step` call by its result (those before a rejected
@@ -306,31 +299,37 @@ fn new_light_source(sim: &Simulation, command: &Command) -> Option<(String, Stri
     }
 }
 
-/// Take every sample waiting on `sub`, recording it (when recording) and converting it
-/// with `to_command`; a sample that does not even deserialise is a rejected command too
-/// (with no input recorded).
-#[allow(clippy::too_many_arguments)]
-pub(super) fn take<M: RosMessage + 'static, F>(
-    sub: &Subscription<M>,
-    leaf: &'static str,
+/// The commands taken from a robot's input topics at sim time `time_s`, in the order
+/// taken: (input leaf, whether the sample deserialised, the command or why not).
+struct Inputs<'a> {
+    ns: &'a str,
     time_s: f64,
-    rec: &mut Recording,
-    recording: &mut Option<RobotRecording>,
-    out: &mut Vec<(&'static str, bool, Result<Command, String>)>,
-    to_command: F,
-) where
-    F: Fn(&M) -> Result<Command, String>,
-{
-    loop {
-        match sub.take() {
-            Ok(Some((msg, _info))) => {
-                if let Some(r) = recording.as_mut() {
-                    rec.with(time_s, |rec| r.command_input(rec, time_s, leaf, &msg));
+    rec: &'a mut Recording,
+    taken: &'a mut Vec<(&'static str, bool, Result<Command, String>)>,
+}
+
+impl Inputs<'_> {
+    /// Take every sample waiting on `sub`, recording it on `<ns>/<leaf>` and converting
+    /// it with `to_command`; a sample that does not even deserialise is a rejected
+    /// command too (with no input recorded).
+    fn take<M: RosMessage + 'static>(
+        &mut self,
+        sub: &Subscription<M>,
+        leaf: &'static str,
+        to_command: impl Fn(&M) -> Result<Command, String>,
+    ) {
+        loop {
+            match sub.take() {
+                Ok(Some((msg, _info))) => {
+                    self.rec
+                        .write(&record::topic(self.ns, leaf), self.time_s, &msg);
+                    self.taken.push((leaf, true, to_command(&msg)));
                 }
-                out.push((leaf, true, to_command(&msg)));
+                Ok(None) => break,
+                Err(e) => self
+                    .taken
+                    .push((leaf, false, Err(format!("malformed sample: {e:?}")))),
             }
-            Ok(None) => break,
-            Err(e) => out.push((leaf, false, Err(format!("malformed sample: {e:?}")))),
         }
     }
 }
