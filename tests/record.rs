@@ -8,7 +8,7 @@ mod process;
 #[path = "common/python_env.rs"]
 mod python_env;
 
-use process::gelsim;
+use process::{gelsim, send};
 use serde_json::Value;
 use std::fs::File;
 use std::path::{Path, PathBuf};
@@ -102,13 +102,6 @@ fn recording_walker(file: &Path, extra: &[&std::ffi::OsStr], stderr: Stdio) -> C
         .unwrap();
     wait_for_flushes(&mut child, || Some(file.to_path_buf()));
     child
-}
-
-/// Send `signal` (libc::SIGINT, ...) to `child`.
-fn send(child: &Child, signal: libc::c_int) {
-    // SAFETY: kill(2) on our own child's pid; no memory is involved.
-    let rc = unsafe { libc::kill(child.id() as libc::pid_t, signal) };
-    assert_eq!(rc, 0, "kill: {}", std::io::Error::last_os_error());
 }
 
 /// Limit `child`'s file size to `bytes` (RLIMIT_FSIZE, as a full disk would): its next

@@ -1,13 +1,16 @@
 //! `gelsim sweep`: one run per combination of values, each the run `gelsim run --set`
 //! makes; a combination that does not fit stops it before anything runs; a run that
-//! fails costs only its row.
+//! fails costs only its row; an interrupted one keeps the rows of the runs done.
 
 #[path = "common/process.rs"]
 mod process;
 
-use process::{gelsim, scratch, text};
+use process::{finish, gelsim, scratch, send, text};
 use serde_json::Value;
+use std::io::{BufRead, BufReader};
 use std::path::Path;
+use std::process::Stdio;
+use std::time::Duration;
 
 const WALKER: &str = "launch_configs/walker_floor_lit.yaml";
 const CANTILEVER: &str = "launch_configs/cantilever_elastica.yaml";
@@ -112,6 +115,15 @@ fn a_combination_that_does_not_fit_stops_the_sweep_before_it_runs() {
     let stderr = failing_sweep(&["--vary", "solver.dt_s=[0.001, -1]", "--out", out_arg]);
     assert!(
         stderr.contains("solver.dt_s = -1: must be in (1e-7, 1] s (in the run solver.dt_s=-1)"),
+        "{stderr}"
+    );
+    assert!(!stderr.contains("run 1 of"), "{stderr}");
+    assert!(!out.exists());
+    // A choice of sub-models that contradicts the scene (fluid on, but the cantilever is
+    // dry) is found before anything runs too, though the schema allows it.
+    let stderr = failing_sweep(&["--vary", "models.fluid=[auto, on]", "--out", out_arg]);
+    assert!(
+        stderr.contains("models.fluid = on needs a fluid") && stderr.contains("models.fluid=on"),
         "{stderr}"
     );
     assert!(!stderr.contains("run 1 of"), "{stderr}");
@@ -286,5 +298,44 @@ fn a_window_between_steps_is_timed_from_its_first_sample() {
     // The same states at the same times (the trace writes round-trip digits), the same
     // arithmetic: equal to the bit.
     assert_eq!(vz, expected);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Each row is in the CSV as soon as its run is done: a sweep stopped by Ctrl-C (SIGINT)
+/// in its second run leaves the header and the first run's row.
+#[test]
+fn an_interrupted_sweep_keeps_the_rows_of_the_runs_done() {
+    let dir = scratch("sweep", "interrupted");
+    let out = dir.join("sweep.csv");
+    // The first run is 1000 steps; the second, 1e6 steps, is still going when stopped.
+    let mut child = gelsim()
+        .args(["sweep", CANTILEVER, "--duration", "1", "--jobs", "1"])
+        .args(["--vary", "solver.dt_s=[0.001, 0.000001]", "--out"])
+        .arg(&out)
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut log = String::new();
+    for line in BufReader::new(child.stderr.take().unwrap()).lines() {
+        let line = line.unwrap();
+        log.push_str(&line);
+        log.push('\n');
+        if line.contains("run 1 of 2") {
+            break;
+        }
+    }
+    assert!(
+        log.contains("run 1 of 2 (solver.dt_s=0.001): real-time factor"),
+        "{log}"
+    );
+    send(&child, libc::SIGINT);
+    let status = finish(child, "the interrupted sweep", Duration::from_secs(30));
+    assert!(!status.success(), "the sweep was stopped");
+    let (header, rows) = read_csv(&out);
+    assert_eq!(header[0], "solver.dt_s");
+    assert_eq!(rows.len(), 1, "{rows:?}");
+    assert_eq!(rows[0][0], "0.001");
+    let error = header.iter().position(|h| h == "error").unwrap();
+    assert_eq!(rows[0][error], "");
     std::fs::remove_dir_all(&dir).unwrap();
 }

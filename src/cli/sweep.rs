@@ -6,9 +6,13 @@ use super::progress::{Planned, while_reporting};
 use crate::bench::sweep::{Axis, Span, check_axes, combinations, measure_each};
 use crate::bench::{Run, Setting};
 use crate::scene::{Override, Scene, SceneSource, listed};
+use crate::sim::submodels::SubModels;
 use std::error::Error;
 use std::fmt::Write as _;
+use std::fs::File;
+use std::io::{Seek, SeekFrom, Write as _};
 use std::path::Path;
+use std::sync::Mutex;
 
 /// Run every combination of `axes` on `source`'s scene over `span` on `jobs` threads
 /// (0: one per core); print the table, write `out`. Every combination is validated
@@ -38,6 +42,12 @@ pub fn sweep(
             let scene = Scene::load_with(&source.path, &all).map_err(|e| e.to_string());
             scene
                 .and_then(|scene| span.of(&scene).map(|_| scene))
+                // A contradictory choice of sub-models would fail only as its run starts.
+                .and_then(|scene| {
+                    SubModels::choose(&scene)
+                        .map(|_| scene)
+                        .map_err(|e| e.to_string())
+                })
                 .map_err(|e| {
                     // A schema error already names the changes it is in.
                     let run = listed(changes);
@@ -69,9 +79,15 @@ pub fn sweep(
             cost_per_s: Setting::of(scene).relative_cost_per_s(),
         })
         .collect();
+    let csv = out
+        .map(|(path, file)| RowsAsTheyFinish::start(path, file, axes))
+        .transpose()?;
     let results = while_reporting(planned, |progress| {
         let stepped = |i, dt| progress.advance(i, dt);
         measure_each(&scenes, span, jobs, &stepped, |i, result| {
+            if let Some(csv) = &csv {
+                csv.append(&csv_row(&runs[i], result));
+            }
             let outcome = match result {
                 Ok(run) => format!("real-time factor {:.1}", run.real_time_factor()),
                 Err(e) => format!("failed: {e}"),
@@ -86,8 +102,13 @@ pub fn sweep(
         })
     })?;
     print!("{}", table(axes, &runs, &results));
-    if let Some((path, file)) = out {
-        file.write(csv(axes, &runs, &results).as_bytes())?;
+    if let Some(csv) = csv {
+        let rows: Vec<String> = runs
+            .iter()
+            .zip(&results)
+            .map(|(c, r)| csv_row(c, r))
+            .collect();
+        let path = csv.finish(&rows)?;
         println!("written to {}", path.display());
     }
     let failed = results.iter().filter(|r| r.is_err()).count();
@@ -174,45 +195,97 @@ fn field(text: &str) -> String {
     }
 }
 
-fn csv(axes: &[Axis], runs: &[Vec<Override>], results: &[Result<Run, String>]) -> String {
+/// The CSV's header line: the swept keys, [`CSV_COLUMNS`], `error`.
+fn csv_header(axes: &[Axis]) -> String {
     let mut header: Vec<String> = axes.iter().map(|a| field(&a.key)).collect();
     header.extend(CSV_COLUMNS.iter().chain(&["error"]).map(|c| c.to_string()));
-    let mut text = header.join(",") + "\n";
-    for (changes, result) in runs.iter().zip(results) {
-        let mut row: Vec<String> = changes.iter().map(|c| field(c.value_text())).collect();
-        match result {
-            Ok(run) => {
-                let m = &run.measures;
-                let v = m.mean_velocity_m_per_s;
-                let c = m.final_centroid_m;
-                let measured: [f64; CSV_COLUMNS.len()] = [
-                    m.mean_speed_m_per_s(),
-                    v[0],
-                    v[1],
-                    v[2],
-                    m.leg_span_amplitude_m,
-                    m.leg_span_fundamental_m.unwrap_or(f64::NAN),
-                    c[0],
-                    c[1],
-                    c[2],
-                    m.final_heading_rad,
-                    run.real_time_factor(),
-                    run.newton_per_step,
-                    run.unconverged_steps as f64,
-                    run.sim_time_s,
-                    run.wall_s,
-                    run.cpu_s.unwrap_or(f64::NAN),
-                ];
-                row.extend(measured.map(|x| x.to_string()));
-                row.push(String::new());
-            }
-            Err(e) => {
-                row.extend(std::iter::repeat_n(String::new(), CSV_COLUMNS.len()));
-                row.push(field(e));
-            }
+    header.join(",") + "\n"
+}
+
+/// The CSV line of the run of `changes`.
+fn csv_row(changes: &[Override], result: &Result<Run, String>) -> String {
+    let mut row: Vec<String> = changes.iter().map(|c| field(c.value_text())).collect();
+    match result {
+        Ok(run) => {
+            let m = &run.measures;
+            let v = m.mean_velocity_m_per_s;
+            let c = m.final_centroid_m;
+            let measured: [f64; CSV_COLUMNS.len()] = [
+                m.mean_speed_m_per_s(),
+                v[0],
+                v[1],
+                v[2],
+                m.leg_span_amplitude_m,
+                m.leg_span_fundamental_m.unwrap_or(f64::NAN),
+                c[0],
+                c[1],
+                c[2],
+                m.final_heading_rad,
+                run.real_time_factor(),
+                run.newton_per_step,
+                run.unconverged_steps as f64,
+                run.sim_time_s,
+                run.wall_s,
+                run.cpu_s.unwrap_or(f64::NAN),
+            ];
+            row.extend(measured.map(|x| x.to_string()));
+            row.push(String::new());
         }
-        text.push_str(&row.join(","));
-        text.push('\n');
+        Err(e) => {
+            row.extend(std::iter::repeat_n(String::new(), CSV_COLUMNS.len()));
+            row.push(field(e));
+        }
     }
-    text
+    row.join(",") + "\n"
+}
+
+/// The sweep's CSV while its runs go: the header once the runs start, each row as its run
+/// finishes (so an interrupted sweep keeps the rows of the runs done), and at the end the
+/// whole file again with the rows in the order of the combinations. A failed write is
+/// reported at the end; the runs go on.
+struct RowsAsTheyFinish<'a> {
+    path: &'a Path,
+    header: String,
+    file: Mutex<Result<File, String>>,
+}
+
+impl<'a> RowsAsTheyFinish<'a> {
+    fn start(path: &'a Path, file: LateFile, axes: &[Axis]) -> Result<Self, String> {
+        let header = csv_header(axes);
+        let mut file = file.into_emptied()?;
+        file.write_all(header.as_bytes())
+            .map_err(|e| cannot_write(path, &e))?;
+        Ok(RowsAsTheyFinish {
+            path,
+            header,
+            file: Mutex::new(Ok(file)),
+        })
+    }
+
+    fn append(&self, row: &str) {
+        let mut file = self.file.lock().unwrap_or_else(|e| e.into_inner());
+        if let Ok(f) = file.as_mut()
+            && let Err(e) = f.write_all(row.as_bytes())
+        {
+            *file = Err(cannot_write(self.path, &e));
+        }
+    }
+
+    /// Rewrite the file with the header and `rows` in order (a pipe or a terminal keeps
+    /// the rows as they came); the path written.
+    fn finish(self, rows: &[String]) -> Result<&'a Path, String> {
+        let mut file = self.file.into_inner().unwrap_or_else(|e| e.into_inner())?;
+        let failed = |e: std::io::Error| cannot_write(self.path, &e);
+        if file.metadata().map_err(failed)?.is_file() {
+            file.set_len(0).map_err(failed)?;
+            file.seek(SeekFrom::Start(0)).map_err(failed)?;
+            file.write_all((self.header + &rows.concat()).as_bytes())
+                .map_err(failed)?;
+        }
+        Ok(self.path)
+    }
+}
+
+fn cannot_write(path: &Path, e: &std::io::Error) -> String {
+    format!("cannot write {}: {e}", path.display())
 }

@@ -30,6 +30,13 @@ pub fn text(out: &Output) -> String {
     )
 }
 
+/// Send `signal` (libc::SIGINT, ...) to `child`.
+pub fn send(child: &Child, signal: libc::c_int) {
+    // SAFETY: kill(2) on our own child's pid; no memory is involved.
+    let rc = unsafe { libc::kill(child.id() as libc::pid_t, signal) };
+    assert_eq!(rc, 0, "kill: {}", std::io::Error::last_os_error());
+}
+
 /// Wait for `child` to exit; kill it and panic, naming `what`, after `limit`.
 pub fn finish(mut child: Child, what: &str, limit: Duration) -> ExitStatus {
     let started = Instant::now();
