@@ -263,8 +263,9 @@ fn a_recorded_walker_run_decodes_on_every_channel_in_both_readers() {
 
     assert_eq!(m["profile"], "ros2");
     let ns = "/walker_floor_lit";
-    let expected: [(&str, &str); 12] = [
+    let expected: [(&str, &str); 13] = [
         ("pose", "geometry_msgs/msg/PoseStamped"),
+        ("odom", "nav_msgs/msg/Odometry"),
         ("leg_span", "gelsim_msgs/msg/LegSpan"),
         ("body_state", "gelsim_msgs/msg/BodyState"),
         ("markers", "visualization_msgs/msg/MarkerArray"),
@@ -306,7 +307,7 @@ fn a_recorded_walker_run_decodes_on_every_channel_in_both_readers() {
     // 2 s of sim time: the state topics at 50 Hz (t = 0, 0.02, ..., 2), body state and
     // markers at 10 Hz, diagnostics at 1 Hz; a scripted run receives no command.
     let counts = &m["counts"];
-    for leaf in ["pose", "leg_span", "applied_field"] {
+    for leaf in ["pose", "odom", "leg_span", "applied_field"] {
         assert_eq!(counts[format!("{ns}/{leaf}")], 101, "{leaf}: {counts}");
     }
     assert_eq!(counts["/tf"], 101);
@@ -324,7 +325,7 @@ fn a_recorded_walker_run_decodes_on_every_channel_in_both_readers() {
         .sum();
     assert_eq!(
         summary["recording"]["messages"].as_object().unwrap().len(),
-        12
+        13
     );
     assert_eq!(
         summary["recording"]["messages"]
@@ -343,6 +344,43 @@ fn a_recorded_walker_run_decodes_on_every_channel_in_both_readers() {
     assert_eq!(m["last_pose"]["log_time_ns"], 2_000_000_000u64);
     assert_eq!(m["last_pose"]["stamp_ns"], 2_000_000_000u64);
     assert_eq!(m["last_pose"]["frame_id"], "world");
+    // The last odometry: the same pose; the twist in the base's axes, so its speed is the
+    // final centroid velocity's (a rotation keeps the norm, up to rounding of a few ulps).
+    let odom = &m["last_odom"];
+    assert_eq!(odom["position_m"], *centroid);
+    assert_eq!(odom["log_time_ns"], 2_000_000_000u64);
+    assert_eq!(
+        (odom["frame_id"].as_str(), odom["child_frame_id"].as_str()),
+        (Some("world"), Some("walker_floor_lit/base_link"))
+    );
+    let norm = |v: &Value| {
+        v.as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap().powi(2))
+            .sum::<f64>()
+            .sqrt()
+    };
+    let speed = norm(&summary["final_state"]["velocity_m_per_s"]);
+    assert!(speed > 0.0, "the rocking walker moves at t = 2 s");
+    let odom_speed = norm(&odom["linear_m_per_s"]);
+    assert!(
+        (odom_speed - speed).abs() <= 8.0 * f64::EPSILON * speed,
+        "odom {odom_speed} m/s, final state {speed} m/s"
+    );
+    let spin = norm(&summary["final_state"]["angular_velocity_rad_per_s"]);
+    let odom_spin = norm(&odom["angular_rad_per_s"]);
+    assert!(
+        (odom_spin - spin).abs() <= 8.0 * f64::EPSILON * spin,
+        "odom {odom_spin} rad/s, final state {spin} rad/s"
+    );
+    assert!(
+        odom["covariances"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|c| c == 0.0)
+    );
     assert_eq!(
         m["last_leg_span_m"], summary["final_state"]["leg_span_m"],
         "last leg span"

@@ -263,6 +263,10 @@ fn standard_types_match_the_upstream_jazzy_definitions() {
         table::<Transform>(),
         table::<TransformStamped>(),
         table::<TFMessage>(),
+        table::<Twist>(),
+        table::<PoseWithCovariance>(),
+        table::<TwistWithCovariance>(),
+        table::<Odometry>(),
         table::<MagneticField>(),
         table::<CompressedImage>(),
         table::<KeyValue>(),
@@ -302,7 +306,7 @@ fn type_names_are_the_ros_2_forms() {
 /// Upstream definitions, comments stripped: `ros2/common_interfaces` jazzy (5283bd97),
 /// `ros2/rcl_interfaces` jazzy (003987e: builtin_interfaces, rosgraph_msgs),
 /// `ros2/geometry2` jazzy (646342c6: tf2_msgs).
-const UPSTREAM: [(&str, &str, &str); 22] = [
+const UPSTREAM: [(&str, &str, &str); 26] = [
     (
         "builtin_interfaces",
         "Time",
@@ -410,6 +414,40 @@ const UPSTREAM: [(&str, &str, &str); 22] = [
         "TFMessage",
         "
         geometry_msgs/TransformStamped[] transforms
+",
+    ),
+    (
+        "geometry_msgs",
+        "Twist",
+        "
+        Vector3 linear
+        Vector3 angular
+",
+    ),
+    (
+        "geometry_msgs",
+        "PoseWithCovariance",
+        "
+        Pose pose
+        float64[36] covariance
+",
+    ),
+    (
+        "geometry_msgs",
+        "TwistWithCovariance",
+        "
+        Twist twist
+        float64[36] covariance
+",
+    ),
+    (
+        "nav_msgs",
+        "Odometry",
+        "
+        std_msgs/Header header
+        string child_frame_id
+        geometry_msgs/PoseWithCovariance pose
+        geometry_msgs/TwistWithCovariance twist
 ",
     ),
     (

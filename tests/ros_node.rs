@@ -92,6 +92,39 @@ fn walked(samples: &[(f64, f64)]) -> f64 {
     last.1 - first.1
 }
 
+/// (stamp, centroid x, world-frame velocity x) of every odometry sample: the twist is in
+/// the base's axes (REP-105), so it is turned back by the pose's orientation.
+fn odom_x(result: &Value, ns: &str) -> Vec<(f64, f64, f64)> {
+    let xyz = |v: &Value| {
+        nalgebra::Vector3::new(
+            v["x"].as_f64().unwrap(),
+            v["y"].as_f64().unwrap(),
+            v["z"].as_f64().unwrap(),
+        )
+    };
+    result["topics"][format!("rt{ns}/odom")]["samples"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| {
+            let pose = &s["data"]["pose"]["pose"];
+            let q = &pose["orientation"];
+            let q = nalgebra::UnitQuaternion::new_normalize(nalgebra::Quaternion::new(
+                q["w"].as_f64().unwrap(),
+                q["x"].as_f64().unwrap(),
+                q["y"].as_f64().unwrap(),
+                q["z"].as_f64().unwrap(),
+            ));
+            let v = q * xyz(&s["data"]["twist"]["twist"]["linear"]);
+            (
+                s["stamp_s"].as_f64().unwrap(),
+                pose["position"]["x"].as_f64().unwrap(),
+                v.x,
+            )
+        })
+        .collect()
+}
+
 /// Magnitude of the field the robot reports in its last body_state, T.
 fn reported_field(result: &Value, ns: &str) -> f64 {
     let samples = result["topics"][format!("rt{ns}/body_state")]["samples"]
@@ -246,6 +279,7 @@ fn peer_drives_two_walkers_and_bad_commands_are_counted() {
     // Every output topic reached the peer.
     for topic in [
         "rt/lit/pose",
+        "rt/lit/odom",
         "rt/lit/leg_span",
         "rt/lit/body_state",
         "rt/tf",
@@ -291,6 +325,47 @@ fn peer_drives_two_walkers_and_bad_commands_are_counted() {
         1e6 * w_dark
     );
     assert!(w_lit > 0.1e-3, "lit walker walked {w_lit} m");
+    // Odometry: the pose topic's position at every sample, and a velocity whose integral
+    // over the walk is the distance walked. The integral is by the trapezoid rule over
+    // the 50 Hz samples (≈ 70 per gait cycle); where the velocity is monotone between two
+    // samples the rule is off by at most half their difference times the interval, so
+    // the sum of those halves bounds the error (landings make the velocity jump).
+    // (The two topics match the peer's readers at slightly different moments, so the
+    // first sample of one may be missing: they are paired by stamp.)
+    let odom = odom_x(&lit_r, "/lit");
+    let poses = pose_x(&lit_r, "/lit");
+    let paired = odom
+        .iter()
+        .filter_map(|o| poses.iter().find(|p| p.0 == o.0).map(|p| (o.1, p.1)))
+        .collect::<Vec<_>>();
+    assert!(
+        paired.len() + 2 >= poses.len().max(odom.len()),
+        "{}",
+        paired.len()
+    );
+    assert!(paired.iter().all(|(o, p)| o == p));
+    let window: Vec<&(f64, f64, f64)> = odom.iter().filter(|o| o.0 >= MEASURE_FROM_S).collect();
+    let (mut integral, mut bound) = (0.0, 0.0);
+    for pair in window.windows(2) {
+        let dt = pair[1].0 - pair[0].0;
+        integral += 0.5 * (pair[0].2 + pair[1].2) * dt;
+        bound += 0.5 * (pair[1].2 - pair[0].2).abs() * dt;
+    }
+    let moved = window.last().unwrap().1 - window[0].1;
+    eprintln!(
+        "odometry: ∫v dt = {:.2} µm against {:.2} µm walked (bound {:.2} µm)",
+        1e6 * integral,
+        1e6 * moved,
+        1e6 * bound
+    );
+    assert!(
+        bound < 0.5 * moved.abs(),
+        "the check can tell: bound {bound} m"
+    );
+    assert!(
+        (integral - moved).abs() <= bound,
+        "∫v dt {integral} m, walked {moved} m"
+    );
     assert!(w_dark.abs() < 1e-6, "dark walker moved {w_dark} m");
     // The bad commands were rejected, counted, and did not stop anything.
     let rejected: u64 = diagnostic(&bad_r, "/lit", "rejected_commands")

@@ -75,7 +75,7 @@ fn types_serialise_as_ros2_cdr() {
     eprintln!("{stdout}{}", String::from_utf8_lossy(&output.stderr));
     assert!(output.status.success(), "check_layout.py failed");
     assert!(
-        stdout.contains("28 types match rosbags, 0 differ"),
+        stdout.contains("32 types match rosbags, 0 differ"),
         "{stdout}"
     );
 }

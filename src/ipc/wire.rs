@@ -616,6 +616,10 @@ pub struct WireObservation {
     pub centroid_m: [f64; 3],
     /// Centroid displacement since t = 0, m.
     pub displacement_m: [f64; 3],
+    /// Centroid velocity, world frame, m/s.
+    pub velocity_m_per_s: [f64; 3],
+    /// Base angular velocity, world frame, rad/s.
+    pub angular_velocity_rad_per_s: [f64; 3],
     /// Distance travelled in the x–y plane, m.
     pub travelled_m: f64,
     /// Path length of the centroid, m.
@@ -664,6 +668,8 @@ impl WireObservation {
             time_s: obs.time_s,
             centroid_m: obs.centroid_m,
             displacement_m: obs.displacement_m,
+            velocity_m_per_s: obs.velocity_m_per_s,
+            angular_velocity_rad_per_s: obs.angular_velocity_rad_per_s,
             travelled_m: obs.travelled_m,
             path_length_m: obs.path_length_m,
             orientation_xyzw: obs.orientation_xyzw,
@@ -699,6 +705,8 @@ impl WireObservation {
             time_s: self.time_s,
             centroid_m: self.centroid_m,
             displacement_m: self.displacement_m,
+            velocity_m_per_s: self.velocity_m_per_s,
+            angular_velocity_rad_per_s: self.angular_velocity_rad_per_s,
             travelled_m: self.travelled_m,
             path_length_m: self.path_length_m,
             orientation_xyzw: self.orientation_xyzw,

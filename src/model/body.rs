@@ -207,6 +207,16 @@ impl Body {
         self.segments.iter().map(|s| s.mass_kg).sum()
     }
 
+    /// The mass-weighted mean of a vector given per piece (of the centres, m: the
+    /// centroid; of their velocities, m/s: the centroid's velocity).
+    pub fn mass_weighted_mean(&self, per_piece: &[Vector3<f64>]) -> Vector3<f64> {
+        self.segments
+            .iter()
+            .zip(per_piece)
+            .fold(Vector3::zeros(), |acc, (s, x)| acc + s.mass_kg * x)
+            / self.mass_kg()
+    }
+
     /// Joint stiffness and rest rotation for the given per-piece rest shapes.
     ///
     /// Compliance of a joint is the sum over the adjacent half-segments of (ℓ/2)/(section

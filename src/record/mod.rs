@@ -8,6 +8,7 @@
 //! | topic | type | when |
 //! | --- | --- | --- |
 //! | `<ns>/pose` | geometry_msgs/PoseStamped | state rate |
+//! | `<ns>/odom` | nav_msgs/Odometry (pose in world, twist in `<ns>/base_link`) | state rate |
 //! | `<ns>/leg_span` | gelsim_msgs/LegSpan | state rate |
 //! | `/tf` | tf2_msgs/TFMessage (world → `<ns>/base_link`) | state rate |
 //! | `/clock` | rosgraph_msgs/Clock | state rate |
@@ -97,9 +98,10 @@ pub fn topic(ns: &str, leaf: &str) -> String {
 pub fn declare_robot_topics(rec: &mut impl MessageSink, ns: &str) -> Result<(), RecordError> {
     use crate::ros::messages::{
         BodyState, Clock, FieldCommand, LegSpan, LightCommand, MagneticField, MarkerArray,
-        PoseStamped,
+        Odometry, PoseStamped,
     };
     rec.add_topic::<PoseStamped>(&topic(ns, "pose"), Qos::LATCHED)?;
+    rec.add_topic::<Odometry>(&topic(ns, "odom"), Qos::LATCHED)?;
     rec.add_topic::<LegSpan>(&topic(ns, "leg_span"), Qos::LATCHED)?;
     rec.add_topic::<BodyState>(&topic(ns, "body_state"), Qos::LATCHED)?;
     rec.add_topic::<MarkerArray>(&topic(ns, "markers"), Qos::LATCHED)?;
@@ -177,6 +179,7 @@ pub struct RobotRecording {
 #[derive(Debug, Clone)]
 struct RobotTopics {
     pose: String,
+    odom: String,
     leg_span: String,
     body_state: String,
     markers: String,
@@ -192,6 +195,7 @@ impl RobotRecording {
             base_frame: convert::base_link_frame(ns),
             topics: RobotTopics {
                 pose: topic(ns, "pose"),
+                odom: topic(ns, "odom"),
                 leg_span: topic(ns, "leg_span"),
                 body_state: topic(ns, "body_state"),
                 markers: topic(ns, "markers"),
@@ -227,6 +231,11 @@ impl RobotRecording {
                 &self.topics.pose,
                 t,
                 &convert::pose_stamped(&o, WORLD_FRAME),
+            )?;
+            rec.write(
+                &self.topics.odom,
+                t,
+                &convert::odometry(&o, WORLD_FRAME, &self.ns),
             )?;
             rec.write(
                 &self.topics.leg_span,

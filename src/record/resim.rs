@@ -13,7 +13,7 @@
 //!   the outcomes recorded at the robot's sim time in their order, converts each input
 //!   (all before any is applied, as the node does) and applies them; the fresh outcome
 //!   message (accepted, or the reason of a rejection) must equal the recorded one.
-//! - Compared: `<ns>/pose`, `leg_span`, `applied_field`, `body_state`, `markers`,
+//! - Compared: `<ns>/pose`, `odom`, `leg_span`, `applied_field`, `body_state`, `markers`,
 //!   `command_outcomes`, `/tf`, `/clock`. Not compared: `/diagnostics` (wall-clock
 //!   values). Inputs (`<ns>/light`, `field`, `magnetic_field`) are re-applied.
 
@@ -26,7 +26,7 @@ use crate::ros::convert;
 use crate::ros::markers::body_markers;
 use crate::ros::messages::{
     BodyState, Clock, DiagnosticArray, FieldCommand, LegSpan, LightCommand, MagneticField,
-    MarkerArray, PoseStamped, RosMessage, TFMessage,
+    MarkerArray, Odometry, PoseStamped, RosMessage, TFMessage,
 };
 use crate::ros::node::WORLD_FRAME;
 use crate::scene::{Command, Scene};
@@ -129,13 +129,20 @@ struct Robot {
     info: ResimRobot,
 }
 
-const OBSERVATION_LEAVES: [&str; 5] =
-    ["pose", "leg_span", "applied_field", "body_state", "markers"];
+const OBSERVATION_LEAVES: [&str; 6] = [
+    "pose",
+    "odom",
+    "leg_span",
+    "applied_field",
+    "body_state",
+    "markers",
+];
 const INPUT_LEAVES: [&str; 3] = ["light", "field", "magnetic_field"];
 
 fn expected_type(leaf: &str) -> String {
     match leaf {
         "pose" => PoseStamped::type_name(),
+        "odom" => Odometry::type_name(),
         "leg_span" => LegSpan::type_name(),
         "applied_field" | "magnetic_field" => MagneticField::type_name(),
         "body_state" => BodyState::type_name(),
@@ -521,6 +528,7 @@ pub fn resim_reporting(
                         let leaf = name.rsplit('/').next().unwrap_or_default();
                         match leaf {
                             "pose" => compare(m, &convert::pose_stamped(o, WORLD_FRAME))?,
+                            "odom" => compare(m, &convert::odometry(o, WORLD_FRAME, &r.ns))?,
                             "leg_span" => compare(m, &convert::leg_span(o, &r.base_frame))?,
                             "applied_field" => {
                                 compare(m, &convert::magnetic_field(o, WORLD_FRAME))?

@@ -20,8 +20,8 @@ use serde_norway::{Mapping, Value};
 
 use super::messages::{
     BodyState, Clock, FieldCommand, FieldStep, Header, LegSpan, LightCommand, LimbState,
-    MagneticField, Point, Pose, PoseStamped, Quaternion, TFMessage, Time, Transform,
-    TransformStamped, Vector3,
+    MagneticField, Odometry, Point, Pose, PoseStamped, PoseWithCovariance, Quaternion, TFMessage,
+    Time, Transform, TransformStamped, Twist, TwistWithCovariance, Vector3,
 };
 use crate::scene::{Command, Constant, FieldSpec, Light, Program, ProgramStep, Spot};
 use crate::sim::observation::Observation;
@@ -60,6 +60,38 @@ pub fn pose_stamped(obs: &Observation, world_frame: &str) -> PoseStamped {
     PoseStamped {
         header: header(obs.time_s, world_frame),
         pose: pose(obs.centroid_m, obs.orientation_xyzw),
+    }
+}
+
+/// Odometry of the robot: the pose of `<ns>/base_link` (the centroid, the base's
+/// orientation) in `world_frame`, and its twist (the centroid's velocity, m/s, and the
+/// base's angular velocity, rad/s) in `<ns>/base_link`'s own axes, as REP-105 has it;
+/// the covariances are zero (the state is exact).
+pub fn odometry(obs: &Observation, world_frame: &str, ns: &str) -> Odometry {
+    let [x, y, z, w] = obs.orientation_xyzw;
+    let q = nalgebra::UnitQuaternion::new_normalize(nalgebra::Quaternion::new(w, x, y, z));
+    let in_base = |world: [f64; 3]| {
+        let v = q.inverse_transform_vector(&world.into());
+        Vector3 {
+            x: v.x,
+            y: v.y,
+            z: v.z,
+        }
+    };
+    Odometry {
+        header: header(obs.time_s, world_frame),
+        child_frame_id: base_link_frame(ns),
+        pose: PoseWithCovariance {
+            pose: pose(obs.centroid_m, obs.orientation_xyzw),
+            ..PoseWithCovariance::default()
+        },
+        twist: TwistWithCovariance {
+            twist: Twist {
+                linear: in_base(obs.velocity_m_per_s),
+                angular: in_base(obs.angular_velocity_rad_per_s),
+            },
+            ..TwistWithCovariance::default()
+        },
     }
 }
 
@@ -358,6 +390,8 @@ mod tests {
             time_s: 1.9999999999,
             centroid_m: [0.01, -0.002, 0.0005],
             displacement_m: [0.001, 0.0, 0.0],
+            velocity_m_per_s: [1e-3, 2e-3, 0.0],
+            angular_velocity_rad_per_s: [0.0, 0.0, 0.5],
             travelled_m: 0.001,
             path_length_m: 0.0015,
             orientation_xyzw: [0.0, 0.0, 0.5f64.sin(), 0.5f64.cos()],
@@ -376,6 +410,32 @@ mod tests {
                 orientation_xyzw: [0.0, 0.0, 0.0, 1.0],
             }],
         }
+    }
+
+    /// The pose is the pose topic's; the twist is turned into the base's axes (the base
+    /// here is yawed by 1 rad, so a world vector turns by −1 rad about z).
+    #[test]
+    fn odometry_gives_the_pose_in_the_world_and_the_twist_in_the_base_frame() {
+        let obs = observation(None);
+        let odom = odometry(&obs, WORLD, "/walker");
+        assert_eq!(odom.header, pose_stamped(&obs, WORLD).header);
+        assert_eq!(odom.child_frame_id, "walker/base_link");
+        assert_eq!(odom.pose.pose, pose_stamped(&obs, WORLD).pose);
+        let (c, s) = (1f64.cos(), 1f64.sin());
+        let linear = odom.twist.twist.linear;
+        // Rounding of the quaternion rotation: a few ulps of the 2e-3 m/s components.
+        let close = |a: f64, b: f64| (a - b).abs() < 1e-18;
+        assert!(close(linear.x, c * 1e-3 + s * 2e-3), "{linear:?}");
+        assert!(close(linear.y, -s * 1e-3 + c * 2e-3), "{linear:?}");
+        assert!(close(linear.z, 0.0), "{linear:?}");
+        let angular = odom.twist.twist.angular;
+        assert!(
+            close(angular.x, 0.0) && close(angular.y, 0.0),
+            "{angular:?}"
+        );
+        assert!((angular.z - 0.5).abs() < 1e-15, "{angular:?}");
+        assert!(odom.pose.covariance.0.iter().all(|&x| x == 0.0));
+        assert!(odom.twist.covariance.0.iter().all(|&x| x == 0.0));
     }
 
     fn spec(yaml: &str) -> FieldSpec {

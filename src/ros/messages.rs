@@ -435,6 +435,114 @@ ros_message! {
     }
 }
 
+ros_message! {
+    /// geometry_msgs/Twist: a velocity, linear (m/s) and angular (rad/s).
+    #[derive(Default, Copy)]
+    "geometry_msgs" Twist {
+        /// Linear velocity, m/s.
+        linear: Vector3,
+        /// Angular velocity, rad/s.
+        angular: Vector3,
+    }
+}
+
+/// A 6×6 covariance, row major, as `float64[36]` (x, y, z, rotation about x, y, z).
+/// Serde handles arrays only up to 32 elements, so this wraps the array and is written
+/// as a tuple, which is how CDR lays out a fixed-size array.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Covariance(pub [f64; 36]);
+
+impl Default for Covariance {
+    fn default() -> Self {
+        Covariance([0.0; 36])
+    }
+}
+
+impl RosType for Covariance {
+    fn ros_type() -> String {
+        <[f64; 36] as RosType>::ros_type()
+    }
+}
+
+impl Serialize for Covariance {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeTuple;
+        let mut tuple = serializer.serialize_tuple(36)?;
+        for x in &self.0 {
+            tuple.serialize_element(x)?;
+        }
+        tuple.end()
+    }
+}
+
+impl<'de> Deserialize<'de> for Covariance {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct Elements;
+        impl<'de> serde::de::Visitor<'de> for Elements {
+            type Value = Covariance;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("36 float64")
+            }
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(
+                self,
+                mut seq: A,
+            ) -> Result<Covariance, A::Error> {
+                let mut out = [0.0; 36];
+                for (i, x) in out.iter_mut().enumerate() {
+                    *x = seq
+                        .next_element()?
+                        .ok_or_else(|| serde::de::Error::invalid_length(i, &self))?;
+                }
+                Ok(Covariance(out))
+            }
+        }
+        deserializer.deserialize_tuple(36, Elements)
+    }
+}
+
+ros_message! {
+    /// geometry_msgs/PoseWithCovariance: a pose and its uncertainty (gelsim's is exact:
+    /// all zeros).
+    #[derive(Default)]
+    "geometry_msgs" PoseWithCovariance {
+        /// The pose.
+        pose: Pose,
+        /// Its covariance (m², rad²).
+        covariance: Covariance,
+    }
+}
+
+ros_message! {
+    /// geometry_msgs/TwistWithCovariance: a twist and its uncertainty (gelsim's is
+    /// exact: all zeros).
+    #[derive(Default)]
+    "geometry_msgs" TwistWithCovariance {
+        /// The twist.
+        twist: Twist,
+        /// Its covariance ((m/s)², (rad/s)²).
+        covariance: Covariance,
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// nav_msgs
+
+ros_message! {
+    /// nav_msgs/Odometry: the pose in `header.frame_id` and the twist in
+    /// `child_frame_id` (REP-105).
+    #[derive(Default)]
+    "nav_msgs" Odometry {
+        /// Stamp and the pose's frame.
+        header: Header,
+        /// The twist's frame (e.g. `walker/base_link`).
+        child_frame_id: String,
+        /// Pose of `child_frame_id` in `header.frame_id`.
+        pose: PoseWithCovariance,
+        /// Velocity of `child_frame_id`, in its own axes.
+        twist: TwistWithCovariance,
+    }
+}
+
 // ---------------------------------------------------------------------------------------
 // sensor_msgs
 

@@ -73,12 +73,7 @@ pub fn place(
         level_chord(body, rest, &mut placement);
     }
     if !clamped {
-        let centroid = body
-            .segments
-            .iter()
-            .zip(&placement.position_m)
-            .fold(Vector3::zeros(), |acc, (s, x)| acc + s.mass_kg * x)
-            / body.mass_kg();
+        let centroid = body.mass_weighted_mean(&placement.position_m);
         let lowest = body
             .corners_m(&placement, rest)
             .iter()

@@ -499,7 +499,7 @@ impl Simulation {
         observe(
             &self.body,
             &self.mech,
-            &self.state.config,
+            &self.state,
             &self.odometry,
             self.time_s,
             self.applied_field_t,

@@ -1,7 +1,7 @@
 //! What leaves the simulation: pose, leg span, limb shapes (DESIGN §2: one Observation type).
 
 use crate::model::body::Body;
-use crate::model::integrator::{Configuration, Mechanics};
+use crate::model::integrator::{BodyState, Configuration, Mechanics};
 use nalgebra::{UnitQuaternion, Vector3};
 use serde::Serialize;
 
@@ -60,6 +60,10 @@ pub struct Observation {
     pub centroid_m: [f64; 3],
     /// Centroid displacement since t = 0, m.
     pub displacement_m: [f64; 3],
+    /// Centroid velocity (mass-weighted mean of the pieces' velocities), world frame, m/s.
+    pub velocity_m_per_s: [f64; 3],
+    /// Angular velocity of the base piece (see `orientation_xyzw`), world frame, rad/s.
+    pub angular_velocity_rad_per_s: [f64; 3],
     /// Distance travelled: centroid displacement since t = 0 in the world x–y plane, m.
     pub travelled_m: f64,
     /// Length of the centroid's path since t = 0 (includes rocking), m.
@@ -96,9 +100,14 @@ impl Observation {
             self.arm_span_m.unwrap_or(0.0),
             self.mean_sp_fraction,
         ];
-        let fields: [(&str, &[f64]); 5] = [
+        let fields: [(&str, &[f64]); 7] = [
             ("centroid_m", &self.centroid_m),
             ("displacement_m", &self.displacement_m),
+            ("velocity_m_per_s", &self.velocity_m_per_s),
+            (
+                "angular_velocity_rad_per_s",
+                &self.angular_velocity_rad_per_s,
+            ),
             ("orientation_xyzw", &self.orientation_xyzw),
             ("field_t", &self.field_t),
             ("time_s, distances, heading, spans or SP", &scalars),
@@ -122,24 +131,22 @@ impl Observation {
 
 /// Mass-weighted centroid of `body` in `config`, m.
 pub fn centroid_m(body: &Body, config: &Configuration) -> Vector3<f64> {
-    body.segments
-        .iter()
-        .zip(&config.position_m)
-        .fold(Vector3::zeros(), |acc, (s, x)| acc + s.mass_kg * x)
-        / body.mass_kg()
+    body.mass_weighted_mean(&config.position_m)
 }
 
-/// Measure `config` of `body`.
+/// Measure `state` of `body`.
 pub fn observe(
     body: &Body,
     mech: &Mechanics,
-    config: &Configuration,
+    state: &BodyState,
     odometry: &Odometry,
     time_s: f64,
     field_t: Vector3<f64>,
     mean_sp_fraction: f64,
 ) -> Observation {
+    let config = &state.config;
     let centroid = centroid_m(body, config);
+    let velocity = body.mass_weighted_mean(&state.velocity_m_per_s);
     let displacement = centroid - odometry.start_m;
     let base = match body.limbs.as_slice() {
         [strip] => strip.segments[strip.segments.len() / 2],
@@ -194,6 +201,8 @@ pub fn observe(
         time_s,
         centroid_m: centroid.into(),
         displacement_m: displacement.into(),
+        velocity_m_per_s: velocity.into(),
+        angular_velocity_rad_per_s: state.angular_velocity_rad_per_s[base].into(),
         travelled_m: displacement.xy().norm(),
         path_length_m: odometry.path_length_m,
         orientation_xyzw: [q.i, q.j, q.k, q.w],

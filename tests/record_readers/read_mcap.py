@@ -92,6 +92,18 @@ def read_mcap_ros2(path: Path) -> dict:
                 "frame_id": p.header.frame_id,
                 "position_m": [p.pose.position.x, p.pose.position.y, p.pose.position.z],
             }
+        odom = [v for k, v in last.items() if k.endswith("/odom")]
+        if odom:
+            t, o = odom[0]
+            out["last_odom"] = {
+                "log_time_ns": t,
+                "frame_id": o.header.frame_id,
+                "child_frame_id": o.child_frame_id,
+                "position_m": vec(o.pose.pose.position),
+                "linear_m_per_s": vec(o.twist.twist.linear),
+                "angular_rad_per_s": vec(o.twist.twist.angular),
+                "covariances": list(o.pose.covariance) + list(o.twist.covariance),
+            }
         span = [v for k, v in last.items() if k.endswith("/leg_span")]
         if span:
             out["last_leg_span_m"] = span[0][1].leg_span_m

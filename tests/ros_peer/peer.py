@@ -10,7 +10,7 @@ Joins DDS domain N, publishes the given commands (reliable, transient-local, kee
 on rt/<ns>/field (gelsim_msgs/FieldCommand), rt/<ns>/light (gelsim_msgs/LightCommand)
 and rt/<ns>/magnetic_field (sensor_msgs/MagneticField), every 100 ms until a reader has
 been matched for 200 ms or `--publish-for` seconds (default 1) have passed, and for S
-seconds records every sample of rt/<ns>/pose, rt/<ns>/leg_span, rt/<ns>/body_state,
+seconds records every sample of rt/<ns>/pose, rt/<ns>/odom, rt/<ns>/leg_span, rt/<ns>/body_state,
 rt/<ns>/markers, rt/<ns>/command_outcomes, rt/tf, rt/clock and rt/diagnostics (reliable,
 volatile, keep-all) into the JSON file.
 
@@ -278,6 +278,7 @@ def subscriptions(ns: str):
 
     return [
         (topic_name(ns, "pose"), t.PoseStamped),
+        (topic_name(ns, "odom"), t.Odometry),
         (topic_name(ns, "leg_span"), t.LegSpan),
         (topic_name(ns, "body_state"), t.BodyState),
         (topic_name(ns, "markers"), t.MarkerArray),

@@ -122,6 +122,39 @@ class TransformStamped(IdlStruct, typename="geometry_msgs::msg::dds_::TransformS
     transform: Transform = _f(default_factory=Transform)
 
 
+@_ros
+@dataclass
+class Twist(IdlStruct, typename="geometry_msgs::msg::dds_::Twist_"):
+    linear: Vector3 = _f(default_factory=Vector3)
+    angular: Vector3 = _f(default_factory=Vector3)
+
+
+@_ros
+@dataclass
+class PoseWithCovariance(IdlStruct, typename="geometry_msgs::msg::dds_::PoseWithCovariance_"):
+    pose: Pose = _f(default_factory=Pose)
+    covariance: array[float64, 36] = _f(default_factory=lambda: [0.0] * 36)
+
+
+@_ros
+@dataclass
+class TwistWithCovariance(IdlStruct, typename="geometry_msgs::msg::dds_::TwistWithCovariance_"):
+    twist: Twist = _f(default_factory=Twist)
+    covariance: array[float64, 36] = _f(default_factory=lambda: [0.0] * 36)
+
+
+# --- nav_msgs -----------------------------------------------------------------------
+
+
+@_ros
+@dataclass
+class Odometry(IdlStruct, typename="nav_msgs::msg::dds_::Odometry_"):
+    header: Header = _f(default_factory=Header)
+    child_frame_id: str = ""
+    pose: PoseWithCovariance = _f(default_factory=PoseWithCovariance)
+    twist: TwistWithCovariance = _f(default_factory=TwistWithCovariance)
+
+
 # --- tf2_msgs -----------------------------------------------------------------------
 
 
@@ -361,6 +394,10 @@ ALL_TYPES = [
     PoseStamped,
     Transform,
     TransformStamped,
+    Twist,
+    PoseWithCovariance,
+    TwistWithCovariance,
+    Odometry,
     TFMessage,
     Clock,
     MagneticField,

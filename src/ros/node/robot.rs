@@ -8,7 +8,7 @@ use crate::ros::diagnostics::CommandTally;
 use crate::ros::markers::body_markers;
 use crate::ros::messages::{
     BodyState, DiagnosticArray, DiagnosticStatus, FieldCommand, LegSpan, LightCommand,
-    MagneticField, MarkerArray, PoseStamped, RosMessage,
+    MagneticField, MarkerArray, Odometry, PoseStamped, RosMessage,
 };
 use crate::scene::Command;
 use crate::sim::Simulation;
@@ -91,6 +91,7 @@ impl Robot {
 pub(super) struct RobotIo {
     pub(super) namespace: String,
     pub(super) pose: Publisher<PoseStamped>,
+    pub(super) odom: Publisher<Odometry>,
     pub(super) leg_span: Publisher<LegSpan>,
     pub(super) body_state: Publisher<BodyState>,
     pub(super) markers: Publisher<MarkerArray>,
@@ -118,6 +119,7 @@ impl RobotIo {
         Ok(RobotIo {
             namespace: namespace.to_string(),
             pose: publisher(node, &topic("pose"), state.clone())?,
+            odom: publisher(node, &topic("odom"), state.clone())?,
             leg_span: publisher(node, &topic("leg_span"), state.clone())?,
             body_state: publisher(node, &topic("body_state"), state.clone())?,
             markers: publisher(node, &topic("markers"), state)?,
@@ -232,6 +234,8 @@ impl RobotIo {
         let pose = convert::pose_stamped(o, WORLD_FRAME);
         let span = convert::leg_span(o, &self.base_frame());
         send(rec, &self.pose, &record::topic(ns, "pose"), o.time_s, pose)?;
+        let odom = convert::odometry(o, WORLD_FRAME, ns);
+        send(rec, &self.odom, &record::topic(ns, "odom"), o.time_s, odom)?;
         send(
             rec,
             &self.leg_span,
