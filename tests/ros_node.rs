@@ -6,7 +6,7 @@ mod process;
 #[path = "common/python_env.rs"]
 mod python_env;
 
-use process::finish;
+use process::{finish, send};
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
@@ -40,10 +40,13 @@ fn fieldless(name: &str, dir: &Path) -> PathBuf {
 }
 
 /// A DDS domain for this run (another run on the machine most likely picks another).
-/// `slot` 0 or 1 gives 1–45 or 46–90: disjoint from each other and from the peer
-/// self-test's 100–219, since all share /tf, /clock and /diagnostics.
+/// `slot` 0, 1 or 2 gives 1–45, 46–90 or 220–232: disjoint from each other and from the
+/// peer self-test's 100–219, since all share /tf, /clock and /diagnostics.
 fn domain(slot: u32) -> u32 {
-    1 + 45 * slot + std::process::id() % 45
+    match slot {
+        0 | 1 => 1 + 45 * slot + std::process::id() % 45,
+        _ => 220 + std::process::id() % 13,
+    }
 }
 
 fn peer(python: &Path, domain: u32, ns: &str, args: &[&str], out: &Path) -> Child {
@@ -507,5 +510,67 @@ fn a_late_subscriber_gets_the_current_state() {
         .unwrap();
     assert_eq!(samples.len(), 1, "exactly the latched t = 0 body_state");
     assert_eq!(samples[0]["stamp_s"].as_f64().unwrap(), 0.0);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// A subscriber that stops reading (here: a reliable peer frozen by SIGSTOP) does not
+/// stop the node or hold up the others: every publisher keeps only its last samples
+/// (keep-last history), so nothing waits for the frozen reader's acknowledgements.
+#[test]
+fn a_frozen_subscriber_does_not_stop_the_node() {
+    let python = python_env::python_with(&[CYCLONEDDS]);
+    let dir = scratch().join("frozen");
+    std::fs::create_dir_all(&dir).unwrap();
+    let scene = fieldless("walker_floor_dark", &dir);
+    let d = domain(2);
+    let (frozen_out, healthy_out) = (dir.join("frozen.json"), dir.join("healthy.json"));
+    let mut frozen = peer(&python, d, "/still", &[], &frozen_out);
+    let healthy = peer(&python, d, "/still", &[], &healthy_out);
+    std::thread::sleep(Duration::from_millis(500));
+    let node = Command::new(env!("CARGO_BIN_EXE_gelsim"))
+        .arg("node")
+        .arg(&scene)
+        .args(["--namespace", "still", "--no-record"])
+        .args(["--rate", &RATE.to_string(), "--domain-id", &d.to_string()])
+        .args(["--duration", &SIM_S.to_string()])
+        .stderr(std::fs::File::create(dir.join("node.log")).unwrap())
+        .spawn()
+        .unwrap();
+    // Frozen from ≈ 3 s of wall time (≈ 12 s of sim time) to the end of the node's run,
+    // which takes SIM_S / RATE = 10 s of wall time when nothing holds it up.
+    std::thread::sleep(Duration::from_secs(3));
+    send(&frozen, libc::SIGSTOP);
+    let status = finish(
+        node,
+        "node with a frozen subscriber",
+        Duration::from_secs(60),
+    );
+    let log = std::fs::read_to_string(dir.join("node.log")).unwrap();
+    let _ = frozen.kill();
+    let _ = frozen.wait();
+    assert!(status.success(), "node failed:\n{log}");
+    assert!(
+        log.contains(&format!("stopped at t = {SIM_S:.3} s sim")),
+        "{log}"
+    );
+    assert!(
+        finish(healthy, "healthy peer", Duration::from_secs(60)).success(),
+        "healthy peer failed"
+    );
+    // The healthy peer stops half a second after any sample stamped SIM_S − 0.1 (its
+    // --until-stamp), /clock's included. Alone, it gets every pose to the end; beside the
+    // other tests of this file on two cores, its pose stream trailed /clock by up to
+    // ≈ 1 s of wall time (the last pose read at 36.4 s), so the check is that poses kept
+    // coming long after the freeze, not that the last one was read.
+    let samples = pose_x(&read(&healthy_out), "/still");
+    let last = samples.last().unwrap().0;
+    eprintln!(
+        "healthy peer: {} poses, the last at {last} s",
+        samples.len()
+    );
+    assert!(
+        last > 0.75 * SIM_S,
+        "the healthy peer got poses up to {last} s"
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }
