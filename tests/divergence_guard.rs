@@ -14,7 +14,8 @@ mod process;
 use gelsim::record::read::Recording;
 use gelsim::ros::cdr::from_cdr;
 use gelsim::ros::messages::{
-    BodyState, Clock, DiagnosticArray, LegSpan, MagneticField, MarkerArray, PoseStamped, TFMessage,
+    BodyState, Clock, DiagnosticArray, LegSpan, MagneticField, MarkerArray, Odometry, PoseStamped,
+    TFMessage,
 };
 use gelsim::scene::Scene;
 use gelsim::sim::{SimError, Simulation};
@@ -127,10 +128,17 @@ fn a_diverged_recorded_run_fails_naming_step_and_quantity_and_keeps_a_clean_file
     let end = rec.metadata_named("gelsim_end").next().expect("gelsim_end");
     assert_eq!(end["outcome"], "diverged");
     assert!(end["error"].starts_with("diverged at step 1"), "{end:?}");
-    assert_eq!(rec.channels.len(), 12, "every topic declared");
+    assert_eq!(rec.channels.len(), 13, "every topic declared");
     // It holds what was observed before the blow-up (t = 0, the only finite state), on
     // every state topic, and nothing after.
-    for topic in ["pose", "leg_span", "body_state", "markers", "applied_field"] {
+    for topic in [
+        "pose",
+        "odom",
+        "leg_span",
+        "body_state",
+        "markers",
+        "applied_field",
+    ] {
         let topic = format!("/overflow/{topic}");
         assert!(rec.messages.iter().any(|m| m.topic == topic), "{topic}");
     }
@@ -140,6 +148,7 @@ fn a_diverged_recorded_run_fails_naming_step_and_quantity_and_keeps_a_clean_file
         let ty = &rec.channel(&m.topic).unwrap().type_name;
         let values = match ty.as_str() {
             "geometry_msgs/msg/PoseStamped" => decoded_floats::<PoseStamped>(&m.data),
+            "nav_msgs/msg/Odometry" => decoded_floats::<Odometry>(&m.data),
             "gelsim_msgs/msg/LegSpan" => decoded_floats::<LegSpan>(&m.data),
             "gelsim_msgs/msg/BodyState" => decoded_floats::<BodyState>(&m.data),
             "visualization_msgs/msg/MarkerArray" => decoded_floats::<MarkerArray>(&m.data),

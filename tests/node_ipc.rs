@@ -374,7 +374,7 @@ fn a_paced_node_refuses_step_but_serves_snapshot_and_state_and_counts_the_refusa
         log.contains("warning: /robot/ipc step: step refused"),
         "{log}"
     );
-    // /diagnostics (1 Hz of sim time; the node ran > 1.5 s after the refusals) counts the
+    // /diagnostics (1 Hz of wall time; the node ran > 1.5 s after the refusals) counts the
     // three refusals like rejected commands, and said WARN when they happened.
     let rec = Recording::read(&recording).unwrap();
     let statuses: Vec<DiagnosticStatus> = on(&rec, "/diagnostics")
@@ -499,5 +499,42 @@ fn a_lockstep_node_stops_at_its_duration_under_back_to_back_calls() {
         "{}",
         node.log()
     );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// A lockstep node waiting for its first call still reports on /diagnostics once per wall
+/// second, as ROS 2 monitors expect of a live node (they mark a silent one stale); its
+/// sim time stays 0, so every report is stamped 0.
+#[test]
+fn a_waiting_lockstep_node_reports_diagnostics_every_wall_second() {
+    let dir = scratch("nodeipc", "idle");
+    let prefix = prefix("idle");
+    let recording = dir.join("idle.mcap");
+    let mut args = lockstep_args(&prefix);
+    args.extend(["--record".into(), recording.display().to_string()]);
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let node = Node::start(&dir, &[SCENE], domain(1), &args);
+    // The node is up once its IPC services are (then it waits for calls).
+    drop(connect(&prefix));
+    let connected = Instant::now();
+    std::thread::sleep(Duration::from_millis(3500));
+    let waited_s = connected.elapsed().as_secs_f64();
+    let (status, log) = node.stop();
+    assert!(status.is_some_and(|s| s.success()), "node log:\n{log}");
+    let rec = Recording::read(&recording).unwrap();
+    let stamps: Vec<f64> = on(&rec, "/diagnostics")
+        .map(|m| {
+            let d = from_cdr::<DiagnosticArray>(&m.data).unwrap();
+            f64::from(d.header.stamp.sec) + 1e-9 * f64::from(d.header.stamp.nanosec)
+        })
+        .collect();
+    // One report at start, then one per wall second of the wait: at least the whole
+    // seconds waited (the node may have started up to a second before the connection).
+    assert!(
+        stamps.len() >= waited_s.floor() as usize,
+        "{} reports in {waited_s:.1} s of waiting",
+        stamps.len()
+    );
+    assert!(stamps.iter().all(|&t| t == 0.0), "{stamps:?}");
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -71,7 +71,7 @@ pub struct IpcConfig {
     pub max_snapshots: usize,
 }
 
-/// Publish rates in sim time, Hz.
+/// Publish rates, Hz: in sim time, but `/diagnostics` in wall time.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PublishRates {
     /// `pose`, `leg_span`, `/tf`.
@@ -80,7 +80,7 @@ pub struct PublishRates {
     pub body_hz: f64,
     /// `/clock`.
     pub clock_hz: f64,
-    /// `/diagnostics`.
+    /// `/diagnostics`, per wall second.
     pub diagnostics_hz: f64,
 }
 
@@ -455,8 +455,12 @@ fn run_lockstep(
         if let Some(e) = fatal {
             return Err(e);
         }
-        // An idle node still flushes what its last calls recorded, as a paced one does
-        // within a second.
+        // An idle node still reports on /diagnostics and flushes what its last calls
+        // recorded, as a paced one does within a second.
+        {
+            let (sim, io) = robot.view();
+            outputs.publish_due(sim.time_s(), &mut [(sim, io)], rec)?;
+        }
         rec.with(t, Recorder::flush_if_due);
     }
 }

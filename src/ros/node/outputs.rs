@@ -1,4 +1,6 @@
-//! The node's shared topics (`/tf`, `/clock`, `/diagnostics`) and their schedules.
+//! The node's shared topics (`/tf`, `/clock`, `/diagnostics`) and their schedules: the
+//! robots' topics and `/clock` at sim-time rates, `/diagnostics` at a wall-clock rate (as
+//! ROS 2 monitors expect it, whatever the pace, and also while a lockstep node waits).
 
 use super::recording::Recording;
 use super::robot::{RobotView, publisher, send};
@@ -12,15 +14,14 @@ use ros2_client::{
     qos::{Durability, History, WhenFull},
 };
 use std::error::Error;
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
-/// The sim-time instants of everything the node publishes.
+/// The sim-time instants of the topics that follow sim time.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct Schedules {
     pub(super) state: Every,
     pub(super) body: Every,
     pub(super) clock: Every,
-    pub(super) diagnostics: Every,
 }
 
 impl Schedules {
@@ -30,8 +31,32 @@ impl Schedules {
             state: Every::new(rates.state_hz),
             body: Every::new(rates.body_hz),
             clock: Every::new(rates.clock_hz),
-            diagnostics: Every::new(rates.diagnostics_hz),
         }
+    }
+}
+
+/// A wall-clock schedule: due at the first check, then once per `period` (a late check
+/// does not make the next one early).
+#[derive(Debug, Clone, Copy)]
+struct WallEvery {
+    period: Duration,
+    next: Option<Instant>,
+}
+
+impl WallEvery {
+    fn new(hz: f64) -> Self {
+        WallEvery {
+            period: Duration::from_secs_f64(1.0 / hz),
+            next: None,
+        }
+    }
+
+    fn due(&mut self, now: Instant) -> bool {
+        if self.next.is_some_and(|next| now < next) {
+            return false;
+        }
+        self.next = Some(now + self.period);
+        true
     }
 }
 
@@ -42,6 +67,7 @@ pub(super) struct Outputs {
     pub(super) diagnostics: Publisher<DiagnosticArray>,
     pub(super) rates: PublishRates,
     pub(super) due: Schedules,
+    diagnostics_due: WallEvery,
     pub(super) started: Instant,
 }
 
@@ -61,6 +87,7 @@ impl Outputs {
             diagnostics: publisher(node, "/diagnostics", latched)?,
             rates,
             due: Schedules::new(&rates),
+            diagnostics_due: WallEvery::new(rates.diagnostics_hz),
             started: Instant::now(),
         })
     }
@@ -76,8 +103,10 @@ impl Outputs {
     }
 
     /// Publish (and record) what is due at node time `t_s`: /clock, the robots' state and
-    /// /tf, body state and markers, /diagnostics. Returns the robots' observations when
-    /// their state was published (for the IPC state streams of paced nodes).
+    /// /tf, body state and markers, and /diagnostics when due on the wall clock (so a
+    /// call at an unchanged `t_s`, as a waiting lockstep node makes, publishes only
+    /// that). Returns the robots' observations when their state was published (for the
+    /// IPC state streams of paced nodes).
     pub(super) fn publish_due(
         &mut self,
         t_s: f64,
@@ -109,7 +138,7 @@ impl Outputs {
                 io.publish_body(sim, rec)?;
             }
         }
-        if self.due.diagnostics.due(t_s) {
+        if self.diagnostics_due.due(Instant::now()) {
             let wall = self.wall_s();
             let mut status: Vec<DiagnosticStatus> = robots
                 .iter_mut()
