@@ -411,6 +411,7 @@ fn the_shipped_sample_recordings_still_read_and_re_simulate() {
             report.notes
         );
         assert!(report.matched_messages() > 1000, "{report:?}");
-        assert_eq!(report.matched.len(), 7);
+        // pose, odom, leg_span, applied_field, body_state, markers, /tf, /clock.
+        assert_eq!(report.matched.len(), 8);
     }
 }
