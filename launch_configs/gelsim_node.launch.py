@@ -8,6 +8,8 @@ Arguments (`name:=value`; each becomes the `gelsim node` flag named in brackets)
   works from any directory; a relative path given is taken from where it runs)
 - namespace [--namespace]: the robot's namespace (default walker1)
 - rate [--rate]: real-time factor, max, or lockstep (which needs ipc:=true)
+- node_name [--node-name]: the ROS 2 node name (default gelsim; give each node on a
+  domain its own)
 - set [--set]: scene changes KEY=VALUE, separated by ';' (default: none)
 - duration [--duration]: sim time to run, s (default: until Ctrl-C)
 - domain_id [--domain-id]: DDS domain (default: ROS_DOMAIN_ID, which gelsim reads itself,
@@ -36,6 +38,7 @@ ARGUMENTS = [
     ("scene", os.path.join(HERE, "walker_floor_lit.yaml"), "gelsim scene file (YAML)"),
     ("namespace", "walker1", "the robot's namespace"),
     ("rate", "1", "real-time factor, max, or lockstep (needs ipc:=true)"),
+    ("node_name", "gelsim", "ROS 2 node name (each node on a domain needs its own)"),
     ("set", "", "scene changes KEY=VALUE separated by ';', e.g. solver.dt_s=0.002;field.frequency_hz=0.5"),
     ("duration", "", "sim time to run, s (empty: until Ctrl-C)"),
     ("domain_id", "", "DDS domain id (empty: ROS_DOMAIN_ID, else 0)"),
@@ -57,7 +60,7 @@ def flag(value, name):
 def gelsim_command(values):
     """The `gelsim node` command line for the launch arguments `values` (name -> text)."""
     cmd = ["gelsim", "node", values["scene"], "--namespace", values["namespace"],
-           "--rate", values["rate"]]
+           "--rate", values["rate"], "--node-name", values["node_name"]]
     for change in values["set"].split(";"):
         if change.strip():
             cmd += ["--set", change.strip()]

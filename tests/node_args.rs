@@ -1,4 +1,4 @@
-//! `gelsim node`'s namespaces and DDS domain are checked before anything runs: a bad one
+//! `gelsim node`'s namespaces, node name and DDS domain are checked before anything runs: a bad one
 //! stops with exit code 2 (as every usage error), an error naming the value, where it came
 //! from and the rule, and no recording file.
 #[path = "common/process.rs"]
@@ -129,5 +129,37 @@ fn the_domain_is_the_flag_or_ros_domain_id_within_0_to_232() {
             text(&out)
         );
     }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// The node name is one ROS 2 name token; a second node on a domain takes its own.
+#[test]
+fn the_node_name_is_one_ros_2_token() {
+    let dir = scratch("node_args", "node_name");
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join(SCENE);
+    let scene = scene.to_str().unwrap();
+    for (bad, rule) in [("lab/sim", "has '/'"), ("2sim", "starts with a digit")] {
+        refused(
+            &node_in(&dir, Some("230"), &[scene, "--node-name", bad]),
+            &dir,
+            &[&format!("'--node-name <NODE_NAME>': {bad:?} {rule}")],
+            &[],
+        );
+    }
+    let args = [
+        scene,
+        "--node-name",
+        "lab_sim",
+        "--duration",
+        "0.05",
+        "--no-record",
+    ];
+    let out = node_in(&dir, Some("230"), &args);
+    assert!(out.status.success(), "{}", text(&out));
+    assert!(
+        text(&out).contains("ROS 2 node /lab_sim on DDS domain 230\n"),
+        "{}",
+        text(&out)
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }

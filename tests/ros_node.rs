@@ -40,13 +40,13 @@ fn fieldless(name: &str, dir: &Path) -> PathBuf {
 }
 
 /// A DDS domain for this run (another run on the machine most likely picks another).
-/// `slot` 0, 1 or 2 gives 1–45, 46–90 or 230–232: disjoint from each other and from
-/// tests/node_ipc.rs's 91–99, the peer self-test's 100–219 and tests/record.rs's
-/// 220–229, since all share /tf, /clock and /diagnostics.
+/// `slot` 0, 1 or 2 gives 1–45, 46–90 or 231: disjoint from each other and from
+/// tests/node_ipc.rs's 91–99, the peer self-test's 100–219, tests/record.rs's 220–229 and
+/// tests/node_args.rs's 230 and 232, since all share /tf, /clock and /diagnostics.
 fn domain(slot: u32) -> u32 {
     match slot {
         0 | 1 => 1 + 45 * slot + std::process::id() % 45,
-        _ => 230 + std::process::id() % 3,
+        _ => 231,
     }
 }
 

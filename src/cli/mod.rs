@@ -134,10 +134,13 @@ enum Command {
         /// ROS 2 nodes do, otherwise 0).
         #[arg(long, value_name = "N", value_parser = crate::ros::names::domain_id)]
         domain_id: Option<u16>,
+        /// ROS 2 node name (in namespace /): give each node on a domain its own.
+        #[arg(long, default_value = "gelsim", value_parser = crate::ros::names::node_name)]
+        node_name: String,
         /// Stop after this much sim time, s (default: run until Ctrl-C).
         #[arg(long)]
         duration: Option<f64>,
-        /// Publish rate of pose, leg_span and /tf, Hz of sim time.
+        /// Publish rate of pose, leg_span, odom and /tf, Hz of sim time.
         #[arg(long, default_value_t = 50.0)]
         state_hz: f64,
         /// Publish rate of body_state and markers, Hz of sim time.
@@ -364,6 +367,7 @@ pub fn main() -> ExitCode {
             ipc_prefix,
             max_snapshots,
             domain_id,
+            node_name,
             duration,
             state_hz,
             body_hz,
@@ -382,6 +386,7 @@ pub fn main() -> ExitCode {
                 max_snapshots,
             }),
             domain_id,
+            &node_name,
             duration,
             state_hz,
             body_hz,

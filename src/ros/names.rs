@@ -1,5 +1,6 @@
-//! What the node accepts as a robot's namespace and as its DDS domain id, checked before
-//! anything runs (pure functions, no I/O; the CLI says where a bad value came from).
+//! What the node accepts as its node name, a robot's namespace and its DDS domain id,
+//! checked before anything runs (pure functions, no I/O; the CLI says where a bad value
+//! came from).
 
 /// Highest ROS 2 domain id: with the default RTPS port mapping (port base 7400, domain
 /// gain 250) every port of a higher domain is past 65535.
@@ -28,30 +29,53 @@ pub fn domain_id(text: &str) -> Result<u16, String> {
 /// error names the namespace, the token and the rule broken.
 pub fn check_namespace(ns: &str) -> Result<(), String> {
     let trimmed = ns.trim_matches('/');
-    let broken = |token: &str, rule: &str| {
+    let broken = |rule: String| {
         Err(format!(
-            "namespace {ns:?} is not a valid ROS 2 name: {token}{rule} (a namespace is \
+            "namespace {ns:?} is not a valid ROS 2 name: {rule} (a namespace is \
              tokens between slashes, each of ASCII letters, digits and underscores, \
              not starting with a digit)"
         ))
     };
     if trimmed.is_empty() {
-        return broken("", "it has no token; give one such as walker1");
+        return broken("it has no token; give one such as walker1".into());
     }
     for token in trimmed.split('/') {
-        let quoted = format!("token {token:?} ");
         if token.is_empty() {
-            return broken("", "it has an empty token (`//`)");
+            return broken("it has an empty token (`//`)".into());
         }
-        if let Some(c) = token
-            .chars()
-            .find(|c| !(c.is_ascii_alphanumeric() || *c == '_'))
-        {
-            return broken(&quoted, &format!("has {c:?}"));
+        if let Err(rule) = check_token(token) {
+            return broken(format!("token {token:?} {rule}"));
         }
-        if token.starts_with(|c: char| c.is_ascii_digit()) {
-            return broken(&quoted, "starts with a digit");
-        }
+    }
+    Ok(())
+}
+
+/// A node name (`--node-name`): one token of ASCII letters, digits and underscores, not
+/// starting with a digit, as rmw's `rmw_validate_node_name` has it (so no slash: the
+/// node's namespace is `/`). The error names the rule broken.
+pub fn node_name(text: &str) -> Result<String, String> {
+    if text.is_empty() {
+        return Err("is empty; give one such as gelsim_lab".into());
+    }
+    check_token(text).map_err(|rule| {
+        format!(
+            "{text:?} {rule} (a node name is ASCII letters, digits and underscores, not \
+             starting with a digit)"
+        )
+    })?;
+    Ok(text.to_string())
+}
+
+/// One non-empty name token: the rule it breaks, if any.
+fn check_token(token: &str) -> Result<(), String> {
+    if let Some(c) = token
+        .chars()
+        .find(|c| !(c.is_ascii_alphanumeric() || *c == '_'))
+    {
+        return Err(format!("has {c:?}"));
+    }
+    if token.starts_with(|c: char| c.is_ascii_digit()) {
+        return Err("starts with a digit".into());
     }
     Ok(())
 }
@@ -96,6 +120,23 @@ mod tests {
                 )),
                 "{bad}: {err}"
             );
+        }
+    }
+
+    #[test]
+    fn node_names_are_one_token() {
+        for good in ["gelsim", "gelsim_2", "_lab", "Sim"] {
+            assert_eq!(node_name(good), Ok(good.to_string()));
+        }
+        let cases = [
+            ("gelsim-2", r#""gelsim-2" has '-'"#),
+            ("2gelsim", r#""2gelsim" starts with a digit"#),
+            ("lab/gelsim", r#""lab/gelsim" has '/'"#),
+            ("", "is empty"),
+        ];
+        for (bad, why) in cases {
+            let err = node_name(bad).unwrap_err();
+            assert!(err.starts_with(why), "{bad}: {err}");
         }
     }
 

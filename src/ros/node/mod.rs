@@ -104,6 +104,8 @@ pub struct NodeConfig {
     pub pacing: Pacing,
     /// DDS domain, in [0, 232] ([`names::MAX_DOMAIN_ID`]).
     pub domain_id: u16,
+    /// ROS 2 node name, in namespace `/` (checked by [`names::node_name`]).
+    pub node_name: String,
     /// Publish rates.
     pub rates: PublishRates,
     /// Stop after this much sim time, s (`None`: until SIGINT/SIGTERM/SIGHUP).
@@ -220,8 +222,11 @@ pub fn run(config: &NodeConfig) -> Result<(), Box<dyn Error>> {
         ctrlc::set_handler(move || stop.store(true, Ordering::SeqCst))?;
     }
     let context = Context::with_options(ContextOptions::new().domain_id(config.domain_id))?;
-    let mut node = context.new_node(NodeName::new("/", "gelsim")?, NodeOptions::new())?;
-    eprintln!("ROS 2 node /gelsim on DDS domain {}", config.domain_id);
+    let mut node = context.new_node(NodeName::new("/", &config.node_name)?, NodeOptions::new())?;
+    eprintln!(
+        "ROS 2 node /{} on DDS domain {}",
+        config.node_name, config.domain_id
+    );
     let spinner = node.spinner()?;
     std::thread::spawn(move || futures::executor::block_on(spinner.spin()));
     let mut robots = Vec::with_capacity(sims.len());
