@@ -470,19 +470,21 @@ pub fn work_precision(
     mut progress: impl FnMut(usize, Result<&Run, String>),
 ) -> Result<Report, SimError> {
     let sample = grid.sample_interval_s();
-    let reference = measure(scene, &grid.reference, grid.duration_s, sample, &|dt| {
-        stepped(0, dt)
-    });
-    progress(0, reference.as_ref().map_err(|e| e.to_string()));
-    let reference = reference?;
-    let mut index = 0;
-    let mut against_reference = |setting: &Setting| {
-        index += 1;
-        let i = index;
+    let settings = grid.runs();
+    // Measured lazily in the order of `Grid::runs` (which the progress counts by): the
+    // reference first, so that a reference that fails stops the bench before the rest.
+    let mut measured = settings.iter().enumerate().map(|(i, setting)| {
         let run = measure(scene, setting, grid.duration_s, sample, &|dt| {
             stepped(i, dt)
         });
         progress(i, run.as_ref().map_err(|e| e.to_string()));
+        (setting, run)
+    });
+    let (_, reference) = measured
+        .next()
+        .expect("Grid::runs starts with the reference");
+    let reference = reference?;
+    let against_reference = |(setting, run): (&Setting, Result<Run, SimError>)| {
         let run = run.map_err(|e| (*setting, e.to_string()))?;
         let errors = Errors::of(&run.measures, &reference.measures);
         Ok((run, errors))
@@ -490,9 +492,12 @@ pub fn work_precision(
     let reference_checks = grid
         .reference_checks
         .iter()
-        .map(|(what, setting)| (*what, against_reference(setting)))
+        .map(|(what, _)| {
+            let check = measured.next().expect("Grid::runs holds every check");
+            (*what, against_reference(check))
+        })
         .collect();
-    let runs = grid.settings().iter().map(against_reference).collect();
+    let runs = measured.map(against_reference).collect();
     Ok(Report {
         scene: scene.name.clone(),
         length_m: scene.robot.scale_m(),

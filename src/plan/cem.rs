@@ -68,6 +68,7 @@ pub struct CemResult {
 }
 
 /// Search `problem` from the saved state `from`, calling `progress` after each iteration.
+/// Panics on settings out of their documented ranges (naming the field and the range).
 pub fn optimise<R: Rollouts, P: Problem>(
     rollouts: &mut R,
     from: &R::Snapshot,
@@ -75,12 +76,21 @@ pub fn optimise<R: Rollouts, P: Problem>(
     settings: &CemSettings,
     mut progress: impl FnMut(&Iteration),
 ) -> CemResult {
-    assert!(settings.population >= 1, "CEM needs at least one candidate");
+    assert!(
+        settings.population >= 1,
+        "CemSettings.population = 0: CEM needs at least one candidate"
+    );
+    assert!(
+        (1..=settings.population).contains(&settings.elites),
+        "CemSettings.elites = {}: must be in [1, population = {}]",
+        settings.elites,
+        settings.population
+    );
     let bounds = problem.bounds();
     let width: Vec<f64> = bounds.iter().map(|(lo, hi)| hi - lo).collect();
     let mut mean: Vec<f64> = bounds.iter().map(|(lo, hi)| 0.5 * (lo + hi)).collect();
     let mut std: Vec<f64> = width.iter().map(|w| settings.initial_std * w).collect();
-    let elites = settings.elites.clamp(1, settings.population);
+    let elites = settings.elites;
     let mut rng = ChaCha8Rng::seed_from_u64(settings.seed);
     let mut best: Option<(Vec<f64>, f64)> = None;
     let mut iterations = Vec::with_capacity(settings.iterations);
@@ -218,5 +228,19 @@ mod tests {
         assert!(why.ends_with(" s is too long"), "{why}");
         let d: f64 = why.split(' ').next().unwrap().parse().unwrap();
         assert!(d > 0.5, "{why}");
+    }
+
+    #[test]
+    #[should_panic(expected = "CemSettings.elites = 17: must be in [1, population = 16]")]
+    fn more_elites_than_candidates_is_refused() {
+        let settings = CemSettings {
+            population: 16,
+            elites: 17,
+            iterations: 1,
+            initial_std: 0.5,
+            min_std: 0.01,
+            seed: 7,
+        };
+        optimise(&mut Mock, &(), &Duration, &settings, |_| {});
     }
 }
