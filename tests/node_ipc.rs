@@ -513,7 +513,7 @@ fn a_waiting_lockstep_node_reports_diagnostics_every_wall_second() {
     let mut args = lockstep_args(&prefix);
     args.extend(["--record".into(), recording.display().to_string()]);
     let args: Vec<&str> = args.iter().map(String::as_str).collect();
-    let node = Node::start(&dir, &[SCENE], domain(1), &args);
+    let node = Node::start(&dir, &[SCENE], domain(0), &args);
     // The node is up once its IPC services are (then it waits for calls).
     drop(connect(&prefix));
     let connected = Instant::now();
@@ -536,5 +536,84 @@ fn a_waiting_lockstep_node_reports_diagnostics_every_wall_second() {
         stamps.len()
     );
     assert!(stamps.iter().all(|&t| t == 0.0), "{stamps:?}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// A peer's commands for `/order`, sent until the node's subscription has matched for
+/// 200 ms (`--ready-file` then appears); it keeps listening for a minute (it is killed
+/// when done).
+fn command_peer(
+    python: &Path,
+    dir: &Path,
+    d: u32,
+    tag: &str,
+    command: &[&str],
+) -> (Child, PathBuf) {
+    let ready = dir.join(format!("{tag}.ready"));
+    let peer = Command::new(python)
+        .arg(Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/ros_peer/peer.py"))
+        .args([
+            "--domain",
+            &d.to_string(),
+            "--ns",
+            "/order",
+            "--seconds",
+            "60",
+        ])
+        .args(command)
+        .args(["--publish-for", "6", "--ready-file"])
+        .arg(&ready)
+        .arg("--out")
+        .arg(dir.join(format!("{tag}.json")))
+        .spawn()
+        .unwrap();
+    (peer, ready)
+}
+
+fn wait_for(file: &Path) {
+    let waiting = Instant::now();
+    while !file.exists() {
+        assert!(waiting.elapsed() < CONNECT, "no {}", file.display());
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    // And 0.2 s more for the last sample to arrive.
+    std::thread::sleep(Duration::from_millis(200));
+}
+
+/// Commands that arrived on different topics while nobody stepped are applied in the
+/// order they arrived: a raw field (sensor_msgs/MagneticField) and then a field command
+/// leave the field command acting. (Taken topic by topic, the raw field, whose topic
+/// comes last, would have won.)
+#[test]
+fn commands_on_different_topics_apply_in_the_order_they_arrived() {
+    let python = python_env::python_with(&[CYCLONEDDS]);
+    let dir = scratch("nodeipc", "order");
+    let prefix = prefix("order");
+    let d = domain(2);
+    let args = [
+        "--namespace",
+        "order",
+        "--rate",
+        "lockstep",
+        "--ipc",
+        "--ipc-prefix",
+        &prefix,
+        "--no-record",
+    ];
+    let node = Node::start(&dir, &[SCENE], d, &args);
+    let mut client = Client::connect(&prefix, "order", CONNECT).unwrap();
+    let (raw, raw_ready) = command_peer(&python, &dir, d, "raw", &["--magnetic-field", "0,0,0.01"]);
+    wait_for(&raw_ready);
+    let program = r#"{"field": {"kind": "CONSTANT", "offset_t": [0.012, 0, 0]}}"#;
+    let (later, later_ready) = command_peer(&python, &dir, d, "later", &["--field", program]);
+    wait_for(&later_ready);
+    let next = client.step(&[], Advance::Steps(1)).unwrap();
+    assert_eq!(next.field_t, [0.012, 0.0, 0.0], "the later command acts");
+    for mut peer in [raw, later] {
+        let _ = peer.kill();
+        let _ = peer.wait();
+    }
+    let (status, log) = node.stop();
+    assert!(status.is_some_and(|s| s.success()), "node log:\n{log}");
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -15,7 +15,7 @@ use crate::sim::Simulation;
 use crate::sim::lockstep::{LocalSim, LockstepError};
 use crate::sim::observation::Observation;
 use ros2_client::{
-    MessageTypeName, Name, Node, Publisher, QosProfile, Subscription,
+    MessageTypeName, Name, Node, Publisher, QosProfile, ROSTime, Subscription,
     qos::{Durability, History, WhenFull},
 };
 use serde::{Serialize, de::DeserializeOwned};
@@ -137,9 +137,10 @@ impl RobotIo {
         convert::base_link_frame(&self.namespace)
     }
 
-    /// Apply to `sim` every command that has arrived; count and report the rejected ones,
-    /// and publish (and record) each one's outcome on `<ns>/command_outcomes`. A failed
-    /// publish names the topic.
+    /// Apply to `sim` every command that has arrived, in the order they arrived (across
+    /// the input topics: a field program sent after a raw field replaces it, whatever the
+    /// topics); count and report the rejected ones, and publish (and record) each one's
+    /// outcome on `<ns>/command_outcomes`. A failed publish names the topic.
     pub(super) fn take_commands(
         &mut self,
         sim: &mut Simulation,
@@ -154,6 +155,7 @@ impl RobotIo {
                 ns,
                 time_s: t,
                 rec,
+                indices: &mut self.input_indices,
                 taken: &mut taken,
             };
             inputs.take(&self.light, "light", |m| {
@@ -167,7 +169,16 @@ impl RobotIo {
                 convert::magnetic_field_command(m, WORLD_FRAME).map_err(|e| e.to_string())
             });
         }
-        for (leaf, had_input, command) in taken {
+        // Stable: samples of one topic keep their order, and a sample with no reception
+        // time (one that did not deserialise, rejected anyway) goes first.
+        taken.sort_by_key(|t| t.received);
+        for Taken {
+            leaf,
+            index,
+            command,
+            ..
+        } in taken
+        {
             let added = command.as_ref().ok().and_then(|c| new_light_source(sim, c));
             let result = command.and_then(|command| sim.apply(command).map_err(|e| e.to_string()));
             if let (Ok(()), Some((name, had))) = (&result, added) {
@@ -178,7 +189,6 @@ impl RobotIo {
             if let Err(reason) = &result {
                 eprintln!("warning: {ns}/{leaf}: command rejected: {reason}");
             }
-            let index = self.input_indices.next(leaf, had_input);
             let input = record::topic(ns, leaf);
             let message = outcome_message(ns, t, &input, &index, &result);
             let outcomes = record::topic(ns, "command_outcomes");
@@ -303,13 +313,25 @@ fn new_light_source(sim: &Simulation, command: &Command) -> Option<(String, Stri
     }
 }
 
-/// The commands taken from a robot's input topics at sim time `time_s`, in the order
-/// taken: (input leaf, whether the sample deserialised, the command or why not).
+/// A command taken from an input topic.
+struct Taken {
+    /// The input topic's leaf (`light`, `field`, `magnetic_field`).
+    leaf: &'static str,
+    /// Its `input_index` (see [`InputIndices`]), given as it is taken and recorded.
+    index: String,
+    /// When the node received it (none for a sample that did not deserialise).
+    received: Option<ROSTime>,
+    /// The command, or why there is none.
+    command: Result<Command, String>,
+}
+
+/// The commands taken from a robot's input topics at sim time `time_s`.
 struct Inputs<'a> {
     ns: &'a str,
     time_s: f64,
     rec: &'a mut Recording,
-    taken: &'a mut Vec<(&'static str, bool, Result<Command, String>)>,
+    indices: &'a mut InputIndices,
+    taken: &'a mut Vec<Taken>,
 }
 
 impl Inputs<'_> {
@@ -323,17 +345,21 @@ impl Inputs<'_> {
         to_command: impl Fn(&M) -> Result<Command, String>,
     ) {
         loop {
-            match sub.take() {
-                Ok(Some((msg, _info))) => {
+            let (received, command) = match sub.take() {
+                Ok(Some((msg, info))) => {
                     self.rec
                         .write(&record::topic(self.ns, leaf), self.time_s, &msg);
-                    self.taken.push((leaf, true, to_command(&msg)));
+                    (info.received_timestamp(), Ok(to_command(&msg)))
                 }
                 Ok(None) => break,
-                Err(e) => self
-                    .taken
-                    .push((leaf, false, Err(format!("malformed sample: {e:?}")))),
-            }
+                Err(e) => (None, Err(format!("malformed sample: {e:?}"))),
+            };
+            self.taken.push(Taken {
+                leaf,
+                index: self.indices.next(leaf, command.is_ok()),
+                received,
+                command: command.and_then(|c| c),
+            });
         }
     }
 }
