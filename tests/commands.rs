@@ -2,7 +2,7 @@
 //! next step, a bad one is rejected with the field and the allowed range, and the run
 //! goes on unchanged.
 
-use gelsim::scene::{Command, FieldSpec, Light, Scene};
+use gelsim::scene::{Command, FieldSpec, Light, MAX_LIGHT_SOURCES, Scene};
 use gelsim::sim::submodels::Drive;
 use gelsim::sim::{CommandError, Simulation};
 
@@ -147,6 +147,52 @@ fn bad_commands_are_rejected_with_field_and_range_and_change_nothing() {
     // Nothing changed: the run goes on as before.
     assert_eq!(sim.observe(), before);
     sim.run_until(0.4, |_| {}).unwrap();
+}
+
+/// Commands may add light sources up to MAX_LIGHT_SOURCES in all; one more is refused,
+/// naming the sources to set instead, and changes nothing; an existing one is still set.
+#[test]
+fn commands_add_light_sources_up_to_the_limit() {
+    let mut sim = commanded();
+    let light = |name: String, w: f64| Command::Light(Light::new(&name, [0.0, 0.0, 1.0], w, None));
+    for k in 1..MAX_LIGHT_SOURCES {
+        sim.apply(light(format!("extra{k}"), 0.0)).unwrap();
+    }
+    assert_eq!(sim.light_names().count(), MAX_LIGHT_SOURCES);
+    sim.step().unwrap();
+    let before = sim.observe();
+    let err = sim.apply(light("one_more".into(), 10.0)).unwrap_err();
+    assert!(matches!(err, CommandError::Unavailable(_)));
+    let text = err.to_string();
+    assert!(
+        text.starts_with(&format!(
+            "light.source \"one_more\": the robot has {MAX_LIGHT_SOURCES} light sources (bottom, extra1,"
+        )) && text.ends_with("the most it takes; set one of them instead"),
+        "{text}"
+    );
+    assert_eq!(sim.light_names().count(), MAX_LIGHT_SOURCES);
+    assert_eq!(sim.observe(), before);
+    sim.apply(light("extra3".into(), 10.0)).unwrap();
+}
+
+/// A scene may hold at most MAX_LIGHT_SOURCES light sources.
+#[test]
+fn a_scene_with_too_many_light_sources_is_refused() {
+    let lights: String = (0..=MAX_LIGHT_SOURCES)
+        .map(|k| format!("  - {{name: l{k}, direction: [0, 0, 1], intensity_w_per_m2: 0}}\n"))
+        .collect();
+    let yaml = DARK.replace(
+        "  - {name: bottom, direction: [0, 0, 1], intensity_w_per_m2: 0}\n",
+        &lights,
+    );
+    let err = Scene::from_yaml_str(&yaml).unwrap_err().to_string();
+    assert!(
+        err.contains(&format!(
+            "lights = {} sources: must hold at most {MAX_LIGHT_SOURCES} light sources",
+            MAX_LIGHT_SOURCES + 1
+        )),
+        "{err}"
+    );
 }
 
 #[test]

@@ -1,5 +1,6 @@
-# Set one light source of a gelsim robot's scene (or add one). Takes effect at the next
-# simulation step and stays until the next command for the same source.
+# Set one light source of a gelsim robot's scene (or add one, up to 16 sources in all).
+# Takes effect at the next simulation step and stays until the next command for the same
+# source.
 std_msgs/Header header
 
 # Name of the light source (the scene's lights[].name).

@@ -16,6 +16,10 @@ const RADIUS_M: Range = Range::open_closed(0.0, 10.0, "m");
 const CENTER_M: Range = Range::symmetric(1e3, "m");
 /// Latest time a light may switch, s.
 const MAX_TIME_S: f64 = 1e6;
+/// Most light sources a robot takes, the scene's and those commands add: each adds its
+/// absorption to every photochemistry column at every chemistry step (eq. 2.5), so a
+/// publisher that keeps naming new sources would otherwise slow the run without bound.
+pub const MAX_LIGHT_SOURCES: usize = 16;
 
 /// 1 mW/cm² in W/m².
 pub const W_PER_M2_PER_MW_PER_CM2: f64 = 10.0;
@@ -137,8 +141,16 @@ impl Light {
     }
 }
 
-/// Check every light and that names are unique.
+/// Check every light, that names are unique, and that there are at most
+/// [`MAX_LIGHT_SOURCES`].
 pub(crate) fn check_all(lights: &mut [Light], c: &mut Checker) {
+    if lights.len() > MAX_LIGHT_SOURCES {
+        c.fail(
+            "lights",
+            Some(format!("{} sources", lights.len())),
+            format!("must hold at most {MAX_LIGHT_SOURCES} light sources"),
+        );
+    }
     let mut first_index: HashMap<String, usize> = HashMap::new();
     for (i, light) in lights.iter_mut().enumerate() {
         c.within(format!("lights[{i}]"), |c| {

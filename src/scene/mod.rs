@@ -33,7 +33,7 @@ pub use field::{
 };
 pub use fluid::{BubbleSpec, CustomMedium, M3_PER_MICROLITRE, MediumSpec};
 pub use initial::Initial;
-pub use light::{Light, Spot, W_PER_M2_PER_MW_PER_CM2};
+pub use light::{Light, MAX_LIGHT_SOURCES, Spot, W_PER_M2_PER_MW_PER_CM2};
 pub use material::MaterialSpec;
 pub use overrides::{Override, listed};
 pub use robot::{Clamp, Magnetization, Robot, Strip, Walker};

@@ -21,7 +21,7 @@ use crate::model::integrator::{
 use crate::model::layers::LayerGrid;
 use crate::model::light::LightSource;
 use crate::model::material::Material;
-use crate::scene::{Command, Integrator, Scene, Violation};
+use crate::scene::{Command, Integrator, MAX_LIGHT_SOURCES, Scene, Violation};
 use chemistry::Chemistry;
 use nalgebra::Vector3;
 use observation::{Observation, Odometry, centroid_m, observe};
@@ -525,6 +525,16 @@ impl Simulation {
                             .into(),
                     ));
                 };
+                let adds = !self.lights.iter().any(|l| l.name == light.name);
+                if adds && self.lights.len() >= MAX_LIGHT_SOURCES {
+                    let names: Vec<&str> = self.lights.iter().map(|l| l.name.as_str()).collect();
+                    return Err(CommandError::Unavailable(format!(
+                        "light.source {:?}: the robot has {MAX_LIGHT_SOURCES} light sources \
+                         ({}), the most it takes; set one of them instead",
+                        light.name,
+                        names.join(", ")
+                    )));
+                }
                 chem.wake(self.time_s);
                 self.stepper.forget_history();
                 let source = build::light_source(&light);
