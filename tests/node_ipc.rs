@@ -617,3 +617,29 @@ fn commands_on_different_topics_apply_in_the_order_they_arrived() {
     assert!(status.is_some_and(|s| s.success()), "node log:\n{log}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// A lockstep robot whose step diverges fails that call and the node serves on (its idle
+/// /diagnostics reads no observation, so a state left non-finite cannot stop it either),
+/// until a reset. (A shear modulus of 1e308 Pa overflows the first step's Newton residual:
+/// tests/divergence_guard.rs; the state itself stays finite here.)
+#[test]
+fn a_diverged_lockstep_robot_fails_its_call_and_the_node_serves_on() {
+    let dir = scratch("nodeipc", "diverged");
+    let prefix = prefix("diverged");
+    let mut args = lockstep_args(&prefix);
+    args.extend(["--no-record", "--set", "material.shear_modulus_pa=1e308"].map(String::from));
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let node = Node::start(&dir, &[SCENE], domain(0), &args);
+    let mut client = connect(&prefix);
+    let err = client.step(&[], Advance::Steps(1)).unwrap_err();
+    assert!(err.to_string().contains("diverged at step 1"), "{err}");
+    // Two wall seconds idle, /diagnostics due twice, then another failing call.
+    std::thread::sleep(Duration::from_millis(2200));
+    let again = client.step(&[], Advance::Steps(1)).unwrap_err();
+    assert!(again.to_string().contains("diverged"), "{again}");
+    let reset = client.reset().unwrap();
+    assert_eq!(reset.time_s, 0.0);
+    let (status, log) = node.stop();
+    assert!(status.is_some_and(|s| s.success()), "node log:\n{log}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -39,8 +39,8 @@ fn fieldless(name: &str, dir: &Path) -> PathBuf {
     out
 }
 
-/// A DDS domain for this run (another run on the machine most likely picks another).
-/// `slot` 0, 1 or 2 gives 1–45, 46–90 or 231: disjoint from each other and from
+/// A DDS domain for this run (for slots 0 and 1 another run on the machine most likely
+/// picks another; slot 2 is always 231). `slot` 0, 1 or 2 gives 1–45, 46–90 or 231: disjoint from each other and from
 /// tests/node_ipc.rs's 91–99, the peer self-test's 100–219, tests/record.rs's 220–229 and
 /// tests/node_args.rs's 230 and 232, since all share /tf, /clock and /diagnostics.
 fn domain(slot: u32) -> u32 {
@@ -331,9 +331,13 @@ fn peer_drives_two_walkers_and_bad_commands_are_counted() {
     assert!(w_lit > 0.1e-3, "lit walker walked {w_lit} m");
     // Odometry: the pose topic's position at every sample, and a velocity whose integral
     // over the walk is the distance walked. The integral is by the trapezoid rule over
-    // the 50 Hz samples (≈ 70 per gait cycle); where the velocity is monotone between two
-    // samples the rule is off by at most half their difference times the interval, so
-    // the sum of those halves bounds the error (landings make the velocity jump).
+    // the 50 Hz samples (≈ 70 per gait cycle). The tolerance is the sum over the samples
+    // of half their velocity difference times the interval: the rule's error bound where
+    // the velocity is monotone between two samples. That is not guaranteed (a sample
+    // holds the last 4 ms step's velocity, landings make it jump, a sample may be
+    // missed), so it is a tolerance, not a bound; measured, the error is 1 % of the
+    // distance and the tolerance 27 %, and a velocity in the wrong frame or of the wrong
+    // sign or scale exceeds it.
     // (The two topics match the peer's readers at slightly different moments, so the
     // first sample of one may be missing: they are paired by stamp.)
     let odom = odom_x(&lit_r, "/lit");

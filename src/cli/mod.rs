@@ -103,8 +103,8 @@ enum Command {
         #[arg(long, group = "live")]
         rerun_save: Option<PathBuf>,
     },
-    /// Run scenes as a ROS 2 node: publish pose, leg span, body state, markers, /tf,
-    /// /clock and /diagnostics; take light and field commands.
+    /// Run scenes as a ROS 2 node: publish pose, odometry, leg span, body state, markers,
+    /// command outcomes, /tf, /clock and /diagnostics; take light and field commands.
     Node {
         /// Scene files (YAML), one robot each.
         #[arg(required = true)]

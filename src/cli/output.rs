@@ -1,5 +1,6 @@
-//! Output files that are opened before a run and written after it: an unwritable path
-//! fails before anything runs, and a run that fails leaves the path as it was.
+//! Output files that are opened before a run and written once it has started (a trace or
+//! a sweep's CSV as it goes) or after it: an unwritable path fails before anything runs,
+//! and a run that fails before writing leaves the path as it was.
 
 use std::fs::{File, OpenOptions};
 use std::io::Write;

@@ -267,17 +267,19 @@ impl<'a> RowsAsTheyFinish<'a> {
         if let Ok(f) = file.as_mut()
             && let Err(e) = f.write_all(row.as_bytes())
         {
-            *file = Err(cannot_write(self.path, &e));
+            let error = cannot_write(self.path, &e);
+            eprintln!("error: {error}; the runs go on, their rows only in the table");
+            *file = Err(error);
         }
     }
 
-    /// Rewrite the file with the header and `rows` in order (a pipe or a terminal keeps
-    /// the rows as they came); the path written.
+    /// Write the header and `rows` in order over what was written (the same bytes in
+    /// another order, so nothing is truncated and a failure here loses no row; a pipe or
+    /// a terminal keeps the rows as they came); the path written.
     fn finish(self, rows: &[String]) -> Result<&'a Path, String> {
         let mut file = self.file.into_inner().unwrap_or_else(|e| e.into_inner())?;
         let failed = |e: std::io::Error| cannot_write(self.path, &e);
         if file.metadata().map_err(failed)?.is_file() {
-            file.set_len(0).map_err(failed)?;
             file.seek(SeekFrom::Start(0)).map_err(failed)?;
             file.write_all((self.header + &rows.concat()).as_bytes())
                 .map_err(failed)?;

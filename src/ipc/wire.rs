@@ -608,7 +608,7 @@ pub struct WirePiece {
 /// An [`Observation`]; also the payload of the `state` stream. Fields as there.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, ZeroCopySend)]
-#[type_name("gelsim::ipc::WireObservation.v1")]
+#[type_name("gelsim::ipc::WireObservation.v2")]
 pub struct WireObservation {
     /// Sim time, s.
     pub time_s: f64,
@@ -740,7 +740,7 @@ pub const STATUS_FAILED: u32 = 3;
 /// Reply of `step`, `reset` and `restore`: the observation after the call.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, ZeroCopySend)]
-#[type_name("gelsim::ipc::ObservationReply.v1")]
+#[type_name("gelsim::ipc::ObservationReply.v2")]
 pub struct ObservationReply {
     /// `call_id` of the request.
     pub call_id: u64,

@@ -50,12 +50,22 @@ pub fn check_namespace(ns: &str) -> Result<(), String> {
     Ok(())
 }
 
+/// Longest node name rmw accepts (`RMW_NODE_NAME_MAX_NAME_LENGTH`).
+pub const MAX_NODE_NAME_LEN: usize = 255;
+
 /// A node name (`--node-name`): one token of ASCII letters, digits and underscores, not
-/// starting with a digit, as rmw's `rmw_validate_node_name` has it (so no slash: the
-/// node's namespace is `/`). The error names the rule broken.
+/// starting with a digit, at most [`MAX_NODE_NAME_LEN`] long, as rmw's
+/// `rmw_validate_node_name` has it (so no slash: the node's namespace is `/`). The error
+/// names the rule broken.
 pub fn node_name(text: &str) -> Result<String, String> {
     if text.is_empty() {
         return Err("is empty; give one such as gelsim_lab".into());
+    }
+    if text.len() > MAX_NODE_NAME_LEN {
+        return Err(format!(
+            "is {} characters long; a node name has at most {MAX_NODE_NAME_LEN}",
+            text.len()
+        ));
     }
     check_token(text).map_err(|rule| {
         format!(
@@ -134,6 +144,13 @@ mod tests {
             ("lab/gelsim", r#""lab/gelsim" has '/'"#),
             ("", "is empty"),
         ];
+        let long = "n".repeat(MAX_NODE_NAME_LEN + 1);
+        assert!(
+            node_name(&long)
+                .unwrap_err()
+                .starts_with("is 256 characters long")
+        );
+        assert!(node_name(&long[1..]).is_ok());
         for (bad, why) in cases {
             let err = node_name(bad).unwrap_err();
             assert!(err.starts_with(why), "{bad}: {err}");

@@ -1,11 +1,12 @@
 //! `gelsim node`: robots as a ROS 2 node over `ros2-client` (DDS, no ROS 2 install).
 //!
 //! Per robot namespace `<ns>`: publishes `<ns>/pose` (geometry_msgs/PoseStamped),
-//! `<ns>/leg_span`, `<ns>/body_state` (gelsim_msgs) and `<ns>/markers`
-//! (visualization_msgs/MarkerArray); subscribes `<ns>/light`, `<ns>/field`
-//! (gelsim_msgs) and `<ns>/magnetic_field` (sensor_msgs/MagneticField). Shared: `/tf`
-//! (world → `<ns>/base_link`), `/clock` (rosgraph_msgs/Clock, sim time) and
-//! `/diagnostics`. Every stamp is sim time. State topics are reliable and
+//! `<ns>/odom` (nav_msgs/Odometry), `<ns>/leg_span`, `<ns>/body_state` (gelsim_msgs),
+//! `<ns>/markers` (visualization_msgs/MarkerArray) and `<ns>/command_outcomes`
+//! (diagnostic_msgs/DiagnosticArray, one per command taken); subscribes `<ns>/light`,
+//! `<ns>/field` (gelsim_msgs) and `<ns>/magnetic_field` (sensor_msgs/MagneticField).
+//! Shared: `/tf` (world → `<ns>/base_link`), `/clock` (rosgraph_msgs/Clock, sim time)
+//! and `/diagnostics` (once per wall second). Every stamp is sim time. State topics are reliable and
 //! transient-local with depth 1, so a subscriber that joins late gets the current state.
 //!
 //! With [`NodeConfig::ipc`] each robot also serves the iceoryx2 services of `gelsim serve`
@@ -464,7 +465,7 @@ fn run_lockstep(
         // recorded, as a paced one does within a second.
         {
             let (sim, io) = robot.view();
-            outputs.publish_due(sim.time_s(), &mut [(sim, io)], rec)?;
+            outputs.publish_diagnostics_if_due(sim.time_s(), &mut [(sim, io)], rec)?;
         }
         rec.with(t, Recorder::flush_if_due);
     }

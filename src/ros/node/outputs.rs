@@ -103,9 +103,7 @@ impl Outputs {
     }
 
     /// Publish (and record) what is due at node time `t_s`: /clock, the robots' state and
-    /// /tf, body state and markers, and /diagnostics when due on the wall clock (so a
-    /// call at an unchanged `t_s`, as a waiting lockstep node makes, publishes only
-    /// that). Returns the robots' observations when their state was published (for the
+    /// /tf, body state and markers, and /diagnostics when due on the wall clock. Returns the robots' observations when their state was published (for the
     /// IPC state streams of paced nodes).
     pub(super) fn publish_due(
         &mut self,
@@ -138,19 +136,33 @@ impl Outputs {
                 io.publish_body(sim, rec)?;
             }
         }
-        if self.diagnostics_due.due(Instant::now()) {
-            let wall = self.wall_s();
-            let mut status: Vec<DiagnosticStatus> = robots
-                .iter_mut()
-                .map(|(sim, io)| io.status(sim, wall))
-                .collect();
-            status.extend(rec.status());
-            let message = DiagnosticArray {
-                header: convert::header(t_s, ""),
-                status,
-            };
-            send(rec, &self.diagnostics, "/diagnostics", t_s, message)?;
-        }
+        self.publish_diagnostics_if_due(t_s, robots, rec)?;
         Ok(published)
+    }
+
+    /// Publish (and record) /diagnostics, stamped `t_s`, when it is due on the wall clock.
+    /// It reads no observation, so a robot whose state is not finite (a lockstep node's
+    /// failed step, waiting for a reset) does not stop it.
+    pub(super) fn publish_diagnostics_if_due(
+        &mut self,
+        t_s: f64,
+        robots: &mut [RobotView<'_>],
+        rec: &mut Recording,
+    ) -> Result<(), Box<dyn Error>> {
+        if !self.diagnostics_due.due(Instant::now()) {
+            return Ok(());
+        }
+        let wall = self.wall_s();
+        let mut status: Vec<DiagnosticStatus> = robots
+            .iter_mut()
+            .map(|(sim, io)| io.status(sim, wall))
+            .collect();
+        status.extend(rec.status());
+        let message = DiagnosticArray {
+            header: convert::header(t_s, ""),
+            status,
+        };
+        send(rec, &self.diagnostics, "/diagnostics", t_s, message)?;
+        Ok(())
     }
 }

@@ -169,9 +169,11 @@ impl RobotIo {
                 convert::magnetic_field_command(m, WORLD_FRAME).map_err(|e| e.to_string())
             });
         }
-        // Stable: samples of one topic keep their order, and a sample with no reception
-        // time (one that did not deserialise, rejected anyway) goes first.
+        // Stable, and each topic's reception times were made non-decreasing as taken, so
+        // samples of one topic keep their order; a sample with no reception time (one that
+        // did not deserialise, rejected anyway) goes first.
         taken.sort_by_key(|t| t.received);
+        let mut failed_publish = None;
         for Taken {
             leaf,
             index,
@@ -192,9 +194,13 @@ impl RobotIo {
             let input = record::topic(ns, leaf);
             let message = outcome_message(ns, t, &input, &index, &result);
             let outcomes = record::topic(ns, "command_outcomes");
-            send(rec, &self.command_outcomes, &outcomes, t, message)?;
+            // A failed publish stops the node, but after every command taken is applied
+            // and recorded with its outcome.
+            if let Err(e) = send(rec, &self.command_outcomes, &outcomes, t, message) {
+                failed_publish.get_or_insert(e);
+            }
         }
-        Ok(())
+        failed_publish.map_or(Ok(()), Err)
     }
 
     /// Count the commands of an IPC `step` call by its result (those before a rejected
@@ -319,7 +325,9 @@ struct Taken {
     leaf: &'static str,
     /// Its `input_index` (see [`InputIndices`]), given as it is taken and recorded.
     index: String,
-    /// When the node received it (none for a sample that did not deserialise).
+    /// When the node received it (none for a sample that did not deserialise), raised
+    /// to the latest of the earlier samples of its topic: a reliable reader hands samples
+    /// over in the publisher's order, and a retransmitted one arrives after its successor.
     received: Option<ROSTime>,
     /// The command, or why there is none.
     command: Result<Command, String>,
@@ -344,12 +352,14 @@ impl Inputs<'_> {
         leaf: &'static str,
         to_command: impl Fn(&M) -> Result<Command, String>,
     ) {
+        let mut latest: Option<ROSTime> = None;
         loop {
             let (received, command) = match sub.take() {
                 Ok(Some((msg, info))) => {
                     self.rec
                         .write(&record::topic(self.ns, leaf), self.time_s, &msg);
-                    (info.received_timestamp(), Ok(to_command(&msg)))
+                    latest = latest.max(info.received_timestamp());
+                    (latest, Ok(to_command(&msg)))
                 }
                 Ok(None) => break,
                 Err(e) => (None, Err(format!("malformed sample: {e:?}"))),
