@@ -168,14 +168,14 @@ pub struct Qos {
 }
 
 impl Qos {
-    /// Latched state (`pose`, `leg_span`, `body_state`, `markers`, `/diagnostics`):
+    /// Latched state (`pose`, `odom`, `leg_span`, `body_state`, `markers`, `/diagnostics`):
     /// reliable, transient local, depth 1, as the node offers them.
     pub const LATCHED: Qos = Qos {
         reliable: true,
         transient_local: true,
         depth: 1,
     };
-    /// A stream (`/tf`, `/clock`, commands): reliable, volatile, depth 10.
+    /// A stream (`/tf`, `/clock`, commands and their outcomes): reliable, volatile, depth 10.
     pub const STREAM: Qos = Qos {
         reliable: true,
         transient_local: false,

@@ -3,16 +3,14 @@
 //! ROS 2 monitors expect it, whatever the pace, and also while a lockstep node waits).
 
 use super::recording::Recording;
-use super::robot::{RobotView, publisher, send};
+use super::robot::{RobotView, profile, publisher, send};
 use super::{PublishRates, WORLD_FRAME};
+use crate::record::Qos;
 use crate::ros::convert;
 use crate::ros::messages::{Clock, DiagnosticArray, DiagnosticStatus, TFMessage};
 use crate::sim::observation::Observation;
 use crate::sim::schedule::Every;
-use ros2_client::{
-    Node, Publisher, QosProfile,
-    qos::{Durability, History, WhenFull},
-};
+use ros2_client::{Node, Publisher, QosProfile};
 use std::error::Error;
 use std::time::{Duration, Instant};
 
@@ -73,14 +71,8 @@ pub(super) struct Outputs {
 
 impl Outputs {
     pub(super) fn new(node: &mut Node, rates: PublishRates) -> Result<Self, Box<dyn Error>> {
-        let stream = QosProfile::publisher_default()
-            .reliability_reliable(WhenFull::DEFAULT)
-            .durability(Durability::Volatile)
-            .history(History::KeepLast { depth: 10 });
-        let latched = stream
-            .clone()
-            .durability(Durability::TransientLocal)
-            .history(History::KeepLast { depth: 1 });
+        let stream = profile(QosProfile::publisher_default(), Qos::STREAM);
+        let latched = profile(QosProfile::publisher_default(), Qos::LATCHED);
         Ok(Outputs {
             tf: publisher(node, "/tf", stream.clone())?,
             clock: publisher(node, "/clock", stream)?,

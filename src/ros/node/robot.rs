@@ -2,7 +2,7 @@
 
 use super::WORLD_FRAME;
 use super::recording::Recording;
-use crate::record::{self, InputIndices, outcome_message};
+use crate::record::{self, InputIndices, Qos, outcome_message};
 use crate::ros::convert;
 use crate::ros::diagnostics::CommandTally;
 use crate::ros::markers::body_markers;
@@ -61,14 +61,31 @@ pub(super) fn send<M: RosMessage + Serialize>(
         .map_err(|e| format!("{topic}: {e:?}"))
 }
 
+/// `base` with the reliability, durability and depth of `qos`: the one definition of
+/// each profile ([`Qos::LATCHED`], [`Qos::STREAM`]) serves the DDS endpoints and the
+/// recording's `offered_qos_profiles` alike.
+pub(super) fn profile(base: QosProfile, qos: Qos) -> QosProfile {
+    let base = if qos.reliable {
+        base.reliability_reliable(WhenFull::DEFAULT)
+    } else {
+        base.reliability_best_effort()
+    };
+    base.durability(if qos.transient_local {
+        Durability::TransientLocal
+    } else {
+        Durability::Volatile
+    })
+    .history(History::KeepLast {
+        depth: qos.depth as usize,
+    })
+}
+
+/// A command input: a reliable, volatile stream ([`Qos::STREAM`]).
 pub(super) fn subscription<M: RosMessage + DeserializeOwned + 'static>(
     node: &mut Node,
     name: &str,
 ) -> Result<Subscription<M>, Box<dyn Error>> {
-    let qos = QosProfile::subscription_default()
-        .reliability_reliable(WhenFull::DEFAULT)
-        .durability(Durability::Volatile)
-        .history(History::KeepLast { depth: 10 });
+    let qos = profile(QosProfile::subscription_default(), Qos::STREAM);
     let (name, type_name) = topic_name::<M>(name)?;
     let topic = node.create_topic(&name, type_name, &qos)?;
     Ok(node.create_subscription(&topic, Some(qos))?)
@@ -107,14 +124,8 @@ pub(super) struct RobotIo {
 
 impl RobotIo {
     pub(super) fn new(node: &mut Node, namespace: &str) -> Result<Self, Box<dyn Error>> {
-        let state = QosProfile::publisher_default()
-            .reliability_reliable(WhenFull::DEFAULT)
-            .durability(Durability::TransientLocal)
-            .history(History::KeepLast { depth: 1 });
-        let events = QosProfile::publisher_default()
-            .reliability_reliable(WhenFull::DEFAULT)
-            .durability(Durability::Volatile)
-            .history(History::KeepLast { depth: 10 });
+        let state = profile(QosProfile::publisher_default(), Qos::LATCHED);
+        let events = profile(QosProfile::publisher_default(), Qos::STREAM);
         let topic = |leaf: &str| format!("{namespace}/{leaf}");
         Ok(RobotIo {
             namespace: namespace.to_string(),
