@@ -44,10 +44,8 @@ impl Served for Stepped<'_> {
         let Robot { sim, io } = &mut *self.robot;
         let taken = io.take_commands(sim.simulation_mut(), self.rec);
         let (outputs, rec, fatal) = (&mut *self.outputs, &mut *self.rec, &mut *self.fatal);
-        if let Err(e) = taken
-            && fatal.is_none()
-        {
-            *fatal = Some(e.into());
+        if let Err(e) = taken {
+            fatal.get_or_insert(e.into());
         }
         let result = sim.step_with(commands, advance, |s| {
             if fatal.is_none()
